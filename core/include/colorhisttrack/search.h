@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// The figure of merit h (paper eq. 15) and the exhaustive search over {-m..m}^2 (eqs. 16, 17).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "colorhisttrack/histogram.h"
+#include "colorhisttrack/types.h"
+
+namespace cht
+{
+
+// h = sum_i w(i) min(H_T(i), H_X(i)) in double precision (eq. 15).
+double merit(
+    const std::vector<double> &weights, const Histogram &target, const Histogram &candidate);
+// The same sum over fixed-point weights: exact, order-independent.
+std::int64_t meritFixed(
+    const std::vector<std::int64_t> &weights, const Histogram &target, const Histogram &candidate);
+
+// The tie-break among displacements of equal merit: the smaller |dx| + |dy| wins (stay put
+// rather than jump), then the smaller dy, then the smaller dx. Returns true if (dx, dy) with
+// merit `value` beats the current best.
+bool beatsBest(std::int64_t value, int dx, int dy, std::int64_t bestValue, int bestDx, int bestDy);
+
+// The displacement range {-m..m}^2 restricted so that the moved box stays inside `bounds`.
+struct DisplacementRange {
+    int dxMin, dxMax, dyMin, dyMax;
+    bool empty() const { return dxMin > dxMax || dyMin > dyMax; }
+};
+DisplacementRange displacementRange(const Box &box, int radius, const Box &bounds);
+
+struct SearchResult {
+    Box box;
+    int dx = 0;
+    int dy = 0;
+    std::int64_t merit = 0; // fixed point, kWeightFractionBits
+};
+
+// Exhaustive search: evaluates h at every displacement in displacementRange(box, radius) with
+// the histogram updated one line in, one line out per step (section 4), and returns the
+// maximum under beatsBest's tie-break. `map` must cover the union of all displaced boxes.
+// `box` must lie inside `bounds`.
+SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, const Box &bounds,
+    const Histogram &target, const std::vector<std::int64_t> &weights);
+
+} // namespace cht

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Histograms of index-map rectangles and of the target box and its background ring.
+#include "colorhisttrack/histogram.h"
+
+namespace cht
+{
+
+void accumulateHistogram(const IndexMap &map, const Box &rect, Histogram &histogram)
+{
+    for (int y = rect.y; y < rect.y + rect.height; ++y) {
+        const std::uint16_t *p = map.ptr(rect.x, y);
+        for (int i = 0; i < rect.width; ++i)
+            ++histogram[p[i]];
+    }
+}
+
+ModelHistograms computeModelHistograms(
+    const IndexMap &map, const Box &target, int border, const Box &bounds, std::uint32_t binCount)
+{
+    ModelHistograms result;
+    result.target.assign(binCount, 0);
+    result.background.assign(binCount, 0);
+    const Box inner = intersect(target, bounds);
+    accumulateHistogram(map, inner, result.target);
+    // B = (outer rectangle minus T) within D: the histogram of the clipped outer rectangle
+    // minus that of T.
+    const Box outer = intersect(expand(target, border), bounds);
+    accumulateHistogram(map, outer, result.background);
+    for (std::uint32_t i = 0; i < binCount; ++i)
+        result.background[i] -= result.target[i];
+    return result;
+}
+
+} // namespace cht

@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// The figure of merit (eq. 15) and the incremental exhaustive search (section 4).
+#include "colorhisttrack/search.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <tuple>
+
+namespace cht
+{
+
+double merit(
+    const std::vector<double> &weights, const Histogram &target, const Histogram &candidate)
+{
+    double sum = 0.0;
+    for (std::size_t i = 0; i < weights.size(); ++i)
+        sum += weights[i] * std::min(target[i], candidate[i]);
+    return sum;
+}
+
+std::int64_t meritFixed(
+    const std::vector<std::int64_t> &weights, const Histogram &target, const Histogram &candidate)
+{
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < weights.size(); ++i)
+        sum += weights[i] * static_cast<std::int64_t>(std::min(target[i], candidate[i]));
+    return sum;
+}
+
+bool beatsBest(std::int64_t value, int dx, int dy, std::int64_t bestValue, int bestDx, int bestDy)
+{
+    if (value != bestValue)
+        return value > bestValue;
+    return std::make_tuple(std::abs(dx) + std::abs(dy), dy, dx)
+        < std::make_tuple(std::abs(bestDx) + std::abs(bestDy), bestDy, bestDx);
+}
+
+DisplacementRange displacementRange(const Box &box, int radius, const Box &bounds)
+{
+    return DisplacementRange{
+        std::max(-radius, bounds.x - box.x),
+        std::min(radius, bounds.x + bounds.width - box.x - box.width),
+        std::max(-radius, bounds.y - box.y),
+        std::min(radius, bounds.y + bounds.height - box.y - box.height),
+    };
+}
+
+namespace
+{
+
+// The histogram H_X of the moving window and its merit, kept up to date pixel by pixel:
+// adding a pixel of colour i raises min(H_T(i), H_X(i)) by one exactly when H_X(i) < H_T(i)
+// before, removing lowers it exactly when H_X(i) <= H_T(i) before.
+class SlidingMerit
+{
+public:
+    SlidingMerit(
+        const IndexMap &map, const Histogram &target, const std::vector<std::int64_t> &weights)
+        : map_(map)
+        , target_(target.data())
+        , weights_(weights.data())
+        , window_(target.size(), 0)
+    {
+    }
+
+    std::int64_t value() const { return merit_; }
+
+    void addRow(int x, int y, int width)
+    {
+        const std::uint16_t *p = map_.ptr(x, y);
+        for (int i = 0; i < width; ++i)
+            add(p[i]);
+    }
+    void removeRow(int x, int y, int width)
+    {
+        const std::uint16_t *p = map_.ptr(x, y);
+        for (int i = 0; i < width; ++i)
+            remove(p[i]);
+    }
+    void addColumn(int x, int y, int height)
+    {
+        const std::uint16_t *p = map_.ptr(x, y);
+        const int stride = map_.stride();
+        for (int i = 0; i < height; ++i, p += stride)
+            add(*p);
+    }
+    void removeColumn(int x, int y, int height)
+    {
+        const std::uint16_t *p = map_.ptr(x, y);
+        const int stride = map_.stride();
+        for (int i = 0; i < height; ++i, p += stride)
+            remove(*p);
+    }
+
+private:
+    void add(std::uint16_t i)
+    {
+        if (window_[i]++ < target_[i])
+            merit_ += weights_[i];
+    }
+    void remove(std::uint16_t i)
+    {
+        if (window_[i]-- <= target_[i])
+            merit_ -= weights_[i];
+    }
+
+    const IndexMap &map_;
+    const std::uint32_t *target_;
+    const std::int64_t *weights_;
+    std::vector<std::uint32_t> window_;
+    std::int64_t merit_ = 0;
+};
+
+} // namespace
+
+SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, const Box &bounds,
+    const Histogram &target, const std::vector<std::int64_t> &weights)
+{
+    SearchResult best;
+    best.box = box;
+    const DisplacementRange range = displacementRange(box, radius, bounds);
+    if (range.empty() || box.empty())
+        return best;
+
+    SlidingMerit sliding(map, target, weights);
+    int dx = range.dxMin;
+    int dy = range.dyMin;
+    for (int y = 0; y < box.height; ++y)
+        sliding.addRow(box.x + dx, box.y + dy + y, box.width);
+    best.dx = dx;
+    best.dy = dy;
+    best.merit = sliding.value();
+
+    auto consider = [&]() {
+        if (beatsBest(sliding.value(), dx, dy, best.merit, best.dx, best.dy)) {
+            best.merit = sliding.value();
+            best.dx = dx;
+            best.dy = dy;
+        }
+    };
+    // One step of the window, one line in and one line out.
+    auto stepX = [&](int dir) {
+        const int left = box.x + dx;
+        const int top = box.y + dy;
+        if (dir > 0) {
+            sliding.removeColumn(left, top, box.height);
+            sliding.addColumn(left + box.width, top, box.height);
+        } else {
+            sliding.removeColumn(left + box.width - 1, top, box.height);
+            sliding.addColumn(left - 1, top, box.height);
+        }
+        dx += dir;
+    };
+    auto stepY = [&](int dir) {
+        const int left = box.x + dx;
+        const int top = box.y + dy;
+        if (dir > 0) {
+            sliding.removeRow(left, top, box.width);
+            sliding.addRow(left, top + box.height, box.width);
+        } else {
+            sliding.removeRow(left, top + box.height - 1, box.width);
+            sliding.addRow(left, top - 1, box.width);
+        }
+        dy += dir;
+    };
+
+    // Serpentine scan. Most steps run along the inner axis, so the inner axis is the one whose
+    // step touches the shorter line: a horizontal step moves a column of box.height pixels.
+    const bool innerIsX = box.height <= box.width;
+    int dir = 1;
+    if (innerIsX) {
+        for (;;) {
+            while (dir > 0 ? dx < range.dxMax : dx > range.dxMin) {
+                stepX(dir);
+                consider();
+            }
+            if (dy == range.dyMax)
+                break;
+            stepY(1);
+            consider();
+            dir = -dir;
+        }
+    } else {
+        for (;;) {
+            while (dir > 0 ? dy < range.dyMax : dy > range.dyMin) {
+                stepY(dir);
+                consider();
+            }
+            if (dx == range.dxMax)
+                break;
+            stepX(1);
+            consider();
+            dir = -dir;
+        }
+    }
+    best.box = Box{box.x + best.dx, box.y + best.dy, box.width, box.height};
+    return best;
+}
+
+} // namespace cht

@@ -1,0 +1,51 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# colorhisttrack: colour-histogram tracking (Mueller & Mueller, Fraunhofer IOSB) as GStreamer elements.
+project('colorhisttrack', 'cpp',
+  version : '0.1.0',
+  license : 'LGPL-2.1-or-later',
+  meson_version : '>= 0.63',
+  default_options : [
+    'cpp_std=c++17',
+    'warning_level=2',
+    'buildtype=release',
+    'b_ndebug=if-release',
+  ])
+
+cpp = meson.get_compiler('cpp')
+thread_dep = dependency('threads')
+
+# The core comes first, before any GStreamer or GLib dependency object exists, so that
+# core/meson.build cannot link one by accident (meson rejects an unknown variable).
+subdir('core')
+
+gst_req = '>= 1.22'
+gst_dep = dependency('gstreamer-1.0', version : gst_req, required : get_option('gst'))
+gstbase_dep = dependency('gstreamer-base-1.0', version : gst_req, required : get_option('gst'))
+gstvideo_dep = dependency('gstreamer-video-1.0', version : gst_req, required : get_option('gst'))
+gstcheck_dep = dependency('gstreamer-check-1.0', version : gst_req,
+  required : get_option('tests').enabled() and get_option('gst').enabled())
+opencv_dep = dependency('opencv4', version : '>= 4.5', required : get_option('gst'))
+gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
+
+build_gst = gst_dep.found() and gstbase_dep.found() and gstvideo_dep.found() and opencv_dep.found()
+plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
+
+if build_gst
+  subdir('gst')
+endif
+
+if gtest_dep.found()
+  subdir('tests')
+endif
+
+if not get_option('examples').disabled()
+  subdir('examples')
+endif
+
+summary({
+  'GStreamer plugin' : build_gst,
+  'OpenCV' : opencv_dep.found(),
+  'Tests (GoogleTest)' : gtest_dep.found(),
+  'Element tests (gstreamer-check)' : gstcheck_dep.found(),
+  'Plugin install dir' : get_option('prefix') / plugins_install_dir,
+}, section : 'colorhisttrack')

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// The tracker API: parameter validation, and tracking generated sequences with ground truth in
+// every input format, with shifted and scaled start boxes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "colorhisttrack/tracker.h"
+#include "synth.h"
+
+using namespace cht;
+
+TEST(TrackerParams, Validation)
+{
+    TrackerParams p;
+    EXPECT_TRUE(validateParams(p, PixelFormat::RGB));
+    p.colorBits = 7;
+    EXPECT_EQ(validateParams(p, PixelFormat::RGB).code(), StatusCode::InvalidArgument);
+    EXPECT_TRUE(validateParams(p, PixelFormat::GRAY8));
+    p = {};
+    p.searchRadius = -1;
+    EXPECT_NE(validateParams(p, PixelFormat::RGB).message().find("m = -1"), std::string::npos);
+    p = {};
+    p.weights.wMax = 0;
+    EXPECT_FALSE(validateParams(p, PixelFormat::RGB));
+    p = {};
+    p.weights.gaussSigma = NAN;
+    EXPECT_FALSE(validateParams(p, PixelFormat::RGB));
+}
+
+TEST(Tracker, RefusesBadBoxesAndFrames)
+{
+    std::vector<std::uint8_t> rgb(40 * 30 * 3, 100);
+    const ImageView view = ImageView::packed(PixelFormat::RGB, rgb.data(), 120, 40, 30);
+    Tracker t;
+    TrackResult r;
+    EXPECT_EQ(t.update(view, &r).code(), StatusCode::NotInitialized);
+    EXPECT_EQ(t.init(view, Box{1, 1, 0, 5}).code(), StatusCode::EmptyBox);
+    EXPECT_EQ(t.init(view, Box{40, 0, 5, 5}).code(), StatusCode::BoxOutsideImage);
+    EXPECT_EQ(t.init(view, Box{-10, -10, 5, 5}).code(), StatusCode::BoxOutsideImage);
+    // Partly outside: clipped.
+    ASSERT_TRUE(t.init(view, Box{35, 25, 10, 10}));
+    EXPECT_EQ(t.box(), (Box{35, 25, 5, 5}));
+    std::vector<std::uint8_t> small(20 * 30 * 3, 100);
+    EXPECT_EQ(t.update(ImageView::packed(PixelFormat::RGB, small.data(), 60, 20, 30), &r).code(),
+        StatusCode::ImageMismatch);
+    ImageView broken = view;
+    broken.strides[0] = 10;
+    EXPECT_EQ(t.update(broken, &r).code(), StatusCode::InvalidArgument);
+    EXPECT_TRUE(t.update(view, &r));
+}
+
+TEST(Tracker, ConfidenceIsOneOnTheSameFrame)
+{
+    synth::SequenceGenerator gen(synth::defaultScene(160, 120, 2, 1, 3));
+    std::vector<std::uint8_t> rgb;
+    gen.render(0, rgb);
+    const ImageView view = ImageView::packed(PixelFormat::RGB, rgb.data(), 480, 160, 120);
+    Tracker t;
+    ASSERT_TRUE(t.init(view, gen.truth(0, 0)));
+    TrackResult r;
+    ASSERT_TRUE(t.update(view, &r));
+    EXPECT_EQ(r.box, gen.truth(0, 0));
+    EXPECT_DOUBLE_EQ(r.confidence, 1.0);
+    EXPECT_GT(r.merit, 0.0);
+}
+
+namespace
+{
+
+struct SequenceCase {
+    PixelFormat format;
+    ColorSpace space;
+    double shift; // start box moved by this fraction of its size
+    double scale; // start box scaled by this factor about its centre
+};
+
+std::string caseName(const testing::TestParamInfo<SequenceCase> &info)
+{
+    const SequenceCase &c = info.param;
+    return std::string(pixelFormatName(c.format)) + "_" + colorSpaceName(c.space) + "_shift"
+        + (c.shift < 0 ? "m" : "") + std::to_string(static_cast<int>(std::abs(c.shift) * 100))
+        + "_scale" + std::to_string(static_cast<int>(c.scale * 100));
+}
+
+class TrackSequence : public testing::TestWithParam<SequenceCase>
+{
+};
+
+} // namespace
+
+TEST_P(TrackSequence, FollowsGroundTruth)
+{
+    const SequenceCase c = GetParam();
+    synth::SequenceSpec spec = synth::defaultScene(360, 288, 80, 1, 11);
+    spec.targets[0].vx = 3.0;
+    spec.targets[0].vy = -2.0;
+    synth::SequenceGenerator gen(spec);
+    TrackerParams params;
+    params.searchRadius = 16;
+    params.colorSpace = c.space;
+    Tracker tracker(params);
+
+    std::vector<std::uint8_t> rgb, frame;
+    const Box truth0 = gen.truth(0, 0);
+    const double w = truth0.width * c.scale, h = truth0.height * c.scale;
+    const Box start{
+        static_cast<int>(std::lround(truth0.centerX() - w / 2 + c.shift * truth0.width)),
+        static_cast<int>(std::lround(truth0.centerY() - h / 2 + c.shift * truth0.height)),
+        static_cast<int>(std::lround(w)), static_cast<int>(std::lround(h))};
+    gen.render(0, rgb);
+    synth::convertFrame(rgb, 360, 288, c.format, frame);
+    ASSERT_TRUE(tracker.init(synth::viewFrame(frame, 360, 288, c.format), start));
+
+    double sumError = 0, sumOverlap = 0;
+    int frames = 0;
+    for (int n = 1; n < spec.frames; ++n) {
+        gen.render(n, rgb);
+        synth::convertFrame(rgb, 360, 288, c.format, frame);
+        TrackResult r;
+        ASSERT_TRUE(tracker.update(synth::viewFrame(frame, 360, 288, c.format), &r));
+        const Box truth = gen.truth(0, n);
+        const double error
+            = std::hypot(r.box.centerX() - truth.centerX(), r.box.centerY() - truth.centerY());
+        sumError += error;
+        sumOverlap += overlap(r.box, truth);
+        ++frames;
+        EXPECT_LT(error, 0.5 * std::max(truth.width, truth.height)) << "frame " << n;
+    }
+    // A start box of the wrong size may slide within the target: it keeps its size.
+    EXPECT_LT(sumError / frames, c.scale == 1.0 ? 6.0 : 10.0);
+    if (c.scale == 1.0)
+        EXPECT_GT(sumOverlap / frames, 0.6);
+    else
+        EXPECT_GT(sumOverlap / frames, 0.4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, TrackSequence,
+    testing::Values(SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0, 1.0},
+        SequenceCase{PixelFormat::BGRx, ColorSpace::RGB, 0, 1.0},
+        SequenceCase{PixelFormat::ABGR, ColorSpace::RGB, 0, 1.0},
+        SequenceCase{PixelFormat::GRAY8, ColorSpace::RGB, 0, 1.0},
+        SequenceCase{PixelFormat::I420, ColorSpace::YUV, 0, 1.0},
+        SequenceCase{PixelFormat::NV12, ColorSpace::YUV, 0, 1.0},
+        SequenceCase{PixelFormat::NV12, ColorSpace::RGB, 0, 1.0},
+        SequenceCase{PixelFormat::RGB, ColorSpace::HSV, 0, 1.0},
+        SequenceCase{PixelFormat::RGB, ColorSpace::Lab, 0, 1.0},
+        SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0.2, 1.0},
+        SequenceCase{PixelFormat::RGB, ColorSpace::RGB, -0.2, 1.0},
+        SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0, 1.2},
+        SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0, 0.8}),
+    caseName);
