@@ -2,7 +2,10 @@
 # The tracking core: plain C++17, no GStreamer and no GLib. Only thread_dep is linked.
 core_inc = include_directories('include')
 core_sources = files(
+  'src/boxlist.cpp',
   'src/histogram.cpp',
+  'src/multitracker.cpp',
+  'src/threadpool.cpp',
   'src/image.cpp',
   'src/quantize.cpp',
   'src/search.cpp',

@@ -2,6 +2,7 @@
 // The single-target tracker: learn the fingerprint, search, relearn.
 #include "colorhisttrack/tracker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -20,11 +21,33 @@ Status validateParams(const TrackerParams &params, PixelFormat format)
     if (!(params.weights.wMax > 0.0) || !std::isfinite(params.weights.wMax))
         return {StatusCode::InvalidArgument,
             "w_max = " + std::to_string(params.weights.wMax) + " must be a positive number"};
+    if (!(params.lostThreshold >= 0.0 && params.lostThreshold <= 1.0))
+        return {StatusCode::InvalidArgument,
+            "lost threshold " + std::to_string(params.lostThreshold) + " is outside 0..1"};
+    if (!(params.reacquireThreshold >= 0.0 && params.reacquireThreshold <= 1.0))
+        return {StatusCode::InvalidArgument,
+            "reacquire threshold " + std::to_string(params.reacquireThreshold)
+                + " is outside 0..1"};
+    if (params.lostAfterFrames < 1)
+        return {StatusCode::InvalidArgument,
+            "lost-after frames " + std::to_string(params.lostAfterFrames) + " is below 1"};
     if (!(params.weights.gaussSigma > 0.0) || !std::isfinite(params.weights.gaussSigma))
         return {StatusCode::InvalidArgument,
             "gauss sigma = " + std::to_string(params.weights.gaussSigma)
                 + " must be a positive number"};
     return Status::ok();
+}
+
+const char *targetStateName(TargetState state)
+{
+    return state == TargetState::Lost ? "lost" : "tracking";
+}
+
+bool paramsNeedRelearn(const TrackerParams &a, const TrackerParams &b)
+{
+    return a.colorBits != b.colorBits || a.colorSpace != b.colorSpace
+        || a.effectiveBorder() != b.effectiveBorder() || a.weights.wMax != b.weights.wMax
+        || a.weights.gaussSigma != b.weights.gaussSigma;
 }
 
 Tracker::Tracker(const TrackerParams &params)
@@ -54,6 +77,9 @@ Status Tracker::init(const ImageView &image, const Box &box)
     height_ = image.height;
     quantizer_ = std::make_unique<ColorQuantizer>(format_, params_.colorBits, params_.colorSpace);
     box_ = clipped;
+    state_ = TargetState::Tracking;
+    lowFrames_ = 0;
+    lostFrames_ = 0;
     learn(image);
     initialized_ = true;
     return Status::ok();
@@ -72,21 +98,54 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 + ", the tracker was started on " + pixelFormatName(format_) + " "
                 + std::to_string(width_) + "x" + std::to_string(height_)};
 
-    const int m = params_.searchRadius;
+    // While lost the radius doubles each frame, up to the whole frame.
+    const int whole = std::max(width_, height_);
+    int m = params_.searchRadius;
+    if (state_ == TargetState::Lost)
+        for (int i = 0; i < lostFrames_ && m < whole; ++i)
+            m = std::max(1, m * 2);
+    m = std::min(m, whole);
     quantizer_->quantize(image, expand(box_, m), &scratch_);
     const SearchResult found
         = exhaustiveSearch(scratch_, box_, m, image.bounds(), model_.target, model_.weightsFixed);
 
     TrackResult out;
-    out.box = found.box;
-    out.dx = found.dx;
-    out.dy = found.dy;
+    out.radius = m;
     out.merit = fixedToDouble(found.merit);
     out.confidence = model_.selfMerit > 0
         ? static_cast<double>(found.merit) / static_cast<double>(model_.selfMerit)
         : 0.0;
-    box_ = found.box;
-    learn(image);
+    const bool lossEnabled = params_.lostThreshold > 0.0;
+    if (state_ == TargetState::Lost) {
+        if (out.confidence >= params_.reacquireThreshold) {
+            state_ = TargetState::Tracking;
+            out.event = TargetEvent::Reacquired;
+            lostFrames_ = 0;
+            lowFrames_ = 0;
+            box_ = found.box;
+            learn(image);
+        } else {
+            ++lostFrames_; // the model stays frozen, the box where it was last seen
+        }
+    } else {
+        box_ = found.box;
+        if (lossEnabled && out.confidence < params_.lostThreshold) {
+            // Too unlike the model to learn from.
+            if (++lowFrames_ >= params_.lostAfterFrames) {
+                state_ = TargetState::Lost;
+                out.event = TargetEvent::Lost;
+                lostFrames_ = 1;
+            }
+        } else {
+            lowFrames_ = 0;
+            learn(image);
+        }
+    }
+    out.box = box_;
+    out.dx = found.dx;
+    out.dy = found.dy;
+    out.state = state_;
+    out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
     if (result)
         *result = out;
     return Status::ok();
@@ -101,9 +160,10 @@ void Tracker::learn(const ImageView &image)
     model_.colorBits = params_.colorBits;
     model_.channels = quantizer_->channels();
     model_.colorSpace = params_.colorSpace;
-    model_.weights = computeWeights(
-        hist.target, hist.background, params_.colorBits, model_.channels, params_.weights);
-    model_.weightsFixed = toFixedWeights(model_.weights);
+    auto weights = std::make_shared<const std::vector<double>>(computeWeights(
+        hist.target, hist.background, params_.colorBits, model_.channels, params_.weights));
+    model_.weightsFixed = toFixedWeights(*weights);
+    model_.weights = std::move(weights);
     model_.target = std::move(hist.target);
     model_.background = std::move(hist.background);
     model_.selfMerit = meritFixed(model_.weightsFixed, model_.target, model_.target);

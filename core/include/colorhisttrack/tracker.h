@@ -15,15 +15,52 @@
 namespace cht
 {
 
+enum class SearchMethod {
+    Exhaustive, // every displacement in {-m..m}^2 (section 4)
+    Particle, // a particle filter over the displacement (section 6)
+};
+
+struct ParticleParams {
+    int count = 200; // particles per frame
+    double motionNoise = 6.0; // standard deviation of the position noise, pixels per frame
+    double velocityNoise = 1.0; // standard deviation of the velocity noise, pixels per frame
+    std::uint32_t seed = 1; // the filter's random stream; same seed, same result
+};
+
+// Border adjustment for shape and size (section 5), off by default.
+struct AdaptParams {
+    bool enabled = false;
+    double weightThreshold = 1.0; // a pixel is significant when w(its colour) >= this
+    int maxStep = 2; // largest move of one border per frame, pixels
+    int minSize = 8; // smallest width or height, pixels
+};
+
 struct TrackerParams {
     int colorBits = 4; // k (eq. 3)
     ColorSpace colorSpace = ColorSpace::RGB;
     int searchRadius = 50; // m (eq. 16)
     int backgroundBorder = -1; // b (eq. 6); negative: b = m, as the paper suggests
     WeightParams weights; // w_max and gauss sigma
+    SearchMethod method = SearchMethod::Exhaustive;
+    ParticleParams particle;
+    AdaptParams adapt;
+
+    // Losing and regaining (not in the paper). A frame whose confidence is below lostThreshold
+    // teaches the model nothing; after lostAfterFrames such frames in a row the target is lost:
+    // its model stays frozen and the search radius doubles each frame (up to the whole frame)
+    // until a window reaches reacquireThreshold. lostThreshold = 0 turns this off.
+    double lostThreshold = 0.25;
+    int lostAfterFrames = 3;
+    double reacquireThreshold = 0.45;
 
     int effectiveBorder() const { return backgroundBorder < 0 ? searchRadius : backgroundBorder; }
 };
+
+enum class TargetState { Tracking, Lost };
+// What changed in this frame.
+enum class TargetEvent { None, Lost, Reacquired };
+
+const char *targetStateName(TargetState state);
 
 // Checks every parameter for a format: k against the channel count, m >= 0, w_max > 0,
 // sigma > 0. The message names the bad value.
@@ -33,7 +70,9 @@ Status validateParams(const TrackerParams &params, PixelFormat format);
 struct ColorModel {
     Histogram target; // H_T
     Histogram background; // H_B
-    std::vector<double> weights; // w
+    // w; shared and immutable, so that a consumer (the fingerprint meta) can hold a frame's
+    // weights without copying them while the tracker learns the next.
+    std::shared_ptr<const std::vector<double>> weights;
     std::vector<std::int64_t> weightsFixed;
     std::int64_t selfMerit = 0; // sum_i w(i) H_T(i): the merit of the model against itself
     int colorBits = 0;
@@ -49,7 +88,15 @@ struct TrackResult {
     double merit = 0.0;
     // h divided by the model's merit against itself: 1 = looks exactly like the model.
     double confidence = 0.0;
+    TargetState state = TargetState::Tracking;
+    TargetEvent event = TargetEvent::None;
+    int lostFrames = 0; // frames spent lost so far (0 while tracking)
+    int radius = 0; // the search radius used for this frame
 };
+
+// True when going from `a` to `b` requires the model to be learned again (k, colour space,
+// ring width or weight parameters differ); false when only search or loss settings differ.
+bool paramsNeedRelearn(const TrackerParams &a, const TrackerParams &b);
 
 class Tracker
 {
@@ -57,6 +104,9 @@ public:
     explicit Tracker(const TrackerParams &params = {});
 
     const TrackerParams &params() const { return params_; }
+    // Changes parameters that need no relearning (see paramsNeedRelearn); others take effect
+    // at the next init().
+    void setParams(const TrackerParams &params) { params_ = params; }
 
     // Learns the model from `box` in `image`. A box partly outside the image is clipped to it;
     // one wholly outside, or empty, is refused.
@@ -67,6 +117,8 @@ public:
 
     bool initialized() const { return initialized_; }
     const Box &box() const { return box_; }
+    TargetState state() const { return state_; }
+    int lostFrames() const { return lostFrames_; }
     const ColorModel &model() const { return model_; }
 
 private:
@@ -81,6 +133,9 @@ private:
     std::unique_ptr<ColorQuantizer> quantizer_;
     ColorModel model_;
     IndexMap scratch_;
+    TargetState state_ = TargetState::Tracking;
+    int lowFrames_ = 0;
+    int lostFrames_ = 0;
 };
 
 } // namespace cht

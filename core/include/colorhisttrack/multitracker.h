@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Many targets tracked at once on a thread pool (paper section 8.3), each with a stable id.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "colorhisttrack/threadpool.h"
+#include "colorhisttrack/tracker.h"
+
+namespace cht
+{
+
+struct TargetReport {
+    std::uint32_t id = 0;
+    Box box;
+    double confidence = 0.0;
+    double merit = 0.0;
+    int lostFrames = 0;
+    TargetState state = TargetState::Tracking;
+    TargetEvent event = TargetEvent::None;
+    bool ok = true; // false: this target's update failed (see error); the others went on
+    std::string error;
+};
+
+class MultiTracker
+{
+public:
+    explicit MultiTracker(const TrackerParams &params = {}, unsigned threads = 0);
+
+    // New parameters apply to every target from the next frame on: each relearns its model at
+    // its current box.
+    void setParams(const TrackerParams &params);
+    const TrackerParams &params() const { return params_; }
+    void setThreads(unsigned threads);
+    unsigned threads() const { return pool_->size(); }
+
+    // Starts target `id` at `box` on `image` (learns its model now; the next update() reports
+    // it where it is without searching this frame again). Fails with the tracker's status, for
+    // example for a box outside the image.
+    Status add(std::uint32_t id, const ImageView &image, const Box &box);
+    bool remove(std::uint32_t id);
+    void clear();
+    std::size_t size() const { return targets_.size(); }
+    bool contains(std::uint32_t id) const;
+    // Current boxes, in id order.
+    std::vector<std::pair<std::uint32_t, Box>> boxes() const;
+    const Tracker *find(std::uint32_t id) const;
+
+    // Boxes are scaled to a new frame size; every model is relearned on the next frame.
+    void rescale(int oldWidth, int oldHeight, int newWidth, int newHeight);
+    // Every model is relearned on the next frame at the target's current box.
+    void relearnAll();
+
+    // Tracks every target in `image`, in parallel. Reports come in id order.
+    std::vector<TargetReport> update(const ImageView &image);
+
+private:
+    struct Target {
+        std::uint32_t id;
+        Tracker tracker;
+        Box pendingBox; // where to relearn when needsInit
+        bool needsInit = false;
+        bool fresh = false; // started this frame: reported as it is, not searched again
+    };
+
+    TrackerParams params_;
+    std::unique_ptr<ThreadPool> pool_;
+    std::vector<std::unique_ptr<Target>> targets_; // sorted by id
+};
+
+} // namespace cht

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Multi-target tracking: one Tracker per target, run in parallel.
+#include "colorhisttrack/multitracker.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cht
+{
+
+MultiTracker::MultiTracker(const TrackerParams &params, unsigned threads)
+    : params_(params)
+    , pool_(std::make_unique<ThreadPool>(threads))
+{
+}
+
+void MultiTracker::setParams(const TrackerParams &params)
+{
+    const bool relearn = paramsNeedRelearn(params_, params);
+    params_ = params;
+    for (auto &t : targets_) {
+        t->tracker.setParams(params_);
+        if (relearn && !t->needsInit) {
+            t->pendingBox = t->tracker.box();
+            t->needsInit = true;
+        }
+    }
+}
+
+void MultiTracker::setThreads(unsigned threads)
+{
+    if (threads == 0)
+        threads = std::max(1u, std::thread::hardware_concurrency());
+    if (threads != pool_->size())
+        pool_ = std::make_unique<ThreadPool>(threads);
+}
+
+Status MultiTracker::add(std::uint32_t id, const ImageView &image, const Box &box)
+{
+    auto target = std::make_unique<Target>(Target{id, Tracker(params_), {}, false, true});
+    if (Status s = target->tracker.init(image, box); !s)
+        return s;
+    remove(id);
+    const auto pos = std::lower_bound(targets_.begin(), targets_.end(), id,
+        [](const auto &t, std::uint32_t v) { return t->id < v; });
+    targets_.insert(pos, std::move(target));
+    return Status::ok();
+}
+
+bool MultiTracker::remove(std::uint32_t id)
+{
+    const auto it = std::find_if(
+        targets_.begin(), targets_.end(), [id](const auto &t) { return t->id == id; });
+    if (it == targets_.end())
+        return false;
+    targets_.erase(it);
+    return true;
+}
+
+void MultiTracker::clear()
+{
+    targets_.clear();
+}
+
+bool MultiTracker::contains(std::uint32_t id) const
+{
+    return find(id) != nullptr;
+}
+
+const Tracker *MultiTracker::find(std::uint32_t id) const
+{
+    for (const auto &t : targets_)
+        if (t->id == id)
+            return &t->tracker;
+    return nullptr;
+}
+
+std::vector<std::pair<std::uint32_t, Box>> MultiTracker::boxes() const
+{
+    std::vector<std::pair<std::uint32_t, Box>> out;
+    for (const auto &t : targets_)
+        out.emplace_back(t->id, t->needsInit ? t->pendingBox : t->tracker.box());
+    return out;
+}
+
+void MultiTracker::rescale(int oldWidth, int oldHeight, int newWidth, int newHeight)
+{
+    const double sx = static_cast<double>(newWidth) / oldWidth;
+    const double sy = static_cast<double>(newHeight) / oldHeight;
+    for (auto &t : targets_) {
+        const Box b = t->needsInit ? t->pendingBox : t->tracker.box();
+        const int x0 = static_cast<int>(std::lround(b.x * sx));
+        const int y0 = static_cast<int>(std::lround(b.y * sy));
+        const int x1 = static_cast<int>(std::lround((b.x + b.width) * sx));
+        const int y1 = static_cast<int>(std::lround((b.y + b.height) * sy));
+        t->pendingBox = Box{x0, y0, std::max(1, x1 - x0), std::max(1, y1 - y0)};
+        t->needsInit = true;
+    }
+}
+
+void MultiTracker::relearnAll()
+{
+    for (auto &t : targets_) {
+        if (!t->needsInit)
+            t->pendingBox = t->tracker.box();
+        t->needsInit = true;
+    }
+}
+
+std::vector<TargetReport> MultiTracker::update(const ImageView &image)
+{
+    std::vector<TargetReport> reports(targets_.size());
+    pool_->parallelFor(targets_.size(), [&](std::size_t i) {
+        Target &t = *targets_[i];
+        TargetReport &r = reports[i];
+        r.id = t.id;
+        if (t.fresh) {
+            t.fresh = false;
+            r.box = t.tracker.box();
+            r.confidence = 1.0;
+            r.merit = fixedToDouble(t.tracker.model().selfMerit);
+            return;
+        }
+        if (t.needsInit) {
+            Status s = t.tracker.init(image, t.pendingBox);
+            if (!s) {
+                r.ok = false;
+                r.error = s.message();
+                r.box = t.pendingBox;
+                return;
+            }
+            t.needsInit = false;
+            r.box = t.tracker.box();
+            r.confidence = 1.0;
+            r.merit = fixedToDouble(t.tracker.model().selfMerit);
+            r.state = t.tracker.state();
+            return;
+        }
+        TrackResult result;
+        Status s = t.tracker.update(image, &result);
+        if (!s) {
+            r.ok = false;
+            r.error = s.message();
+            r.box = t.tracker.box();
+            return;
+        }
+        r.box = result.box;
+        r.confidence = result.confidence;
+        r.merit = result.merit;
+        r.state = result.state;
+        r.event = result.event;
+        r.lostFrames = result.lostFrames;
+    });
+    return reports;
+}
+
+} // namespace cht

@@ -1,0 +1,39 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# The GStreamer plugin: links the core through core_dep plus the gst dependencies.
+# The fingerprint meta lives in a small shared library of its own so that applications can
+# read it (a plugin module cannot be linked against).
+chtmeta_lib = library('gstcolorhisttrackmeta-1.0', 'gstchtfingerprintmeta.cpp',
+  dependencies : [gst_dep, gstvideo_dep],
+  version : meson.project_version(),
+  install : true)
+chtmeta_dep = declare_dependency(link_with : chtmeta_lib,
+  include_directories : include_directories('.'),
+  dependencies : [gst_dep, gstvideo_dep])
+pkg = import('pkgconfig')
+pkg.generate(chtmeta_lib,
+  name : 'gstreamer-colorhisttrack-meta-1.0',
+  description : 'Colour fingerprint metadata of the colorhisttrack GStreamer plugin',
+  subdirs : 'gstreamer-1.0/colorhisttrack',
+  requires : ['gstreamer-1.0', 'gstreamer-video-1.0'])
+
+plugin_sources = files(
+  'gstcolorhisttrack.cpp',
+  'plugin.cpp',
+  'videoview.cpp',
+)
+plugin_cpp_args = [
+  '-DPACKAGE_VERSION="@0@"'.format(meson.project_version()),
+  '-DPACKAGE="colorhisttrack"',
+]
+gstcolorhisttrack = library('gstcolorhisttrack', plugin_sources,
+  cpp_args : plugin_cpp_args,
+  dependencies : [core_dep, chtmeta_dep, gst_dep, gstbase_dep, gstvideo_dep, opencv_dep],
+  gnu_symbol_visibility : 'hidden',
+  install : true,
+  install_dir : plugins_install_dir)
+install_headers('gstchtfingerprintmeta.h', subdir : 'gstreamer-1.0/colorhisttrack')
+
+plugin_dir = meson.current_build_dir()
+devenv = environment()
+devenv.prepend('GST_PLUGIN_PATH', plugin_dir)
+meson.add_devenv(devenv)

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Bridges GStreamer video frames and the core's image views (shared by the plugin's elements).
+#pragma once
+
+#include <gst/video/video.h>
+
+#include <optional>
+
+#include "colorhisttrack/image.h"
+
+namespace chtgst
+{
+
+// The core format for a GStreamer video format, or nullopt if the core cannot read it.
+std::optional<cht::PixelFormat> toPixelFormat(GstVideoFormat format);
+// A non-owning view of a mapped frame.
+cht::ImageView viewOf(const GstVideoFrame &frame);
+
+// The caps string listing every format the core reads.
+#define CHT_VIDEO_FORMATS                                                                          \
+    "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, GRAY8, I420, NV12 }"
+
+} // namespace chtgst

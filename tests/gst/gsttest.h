@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Shared helpers of the element tests: GStreamer set-up, generated frames as buffers, and
+// reading ROI meta and bus messages.
+#pragma once
+
+#include <gst/check/gstharness.h>
+#include <gst/gst.h>
+#include <gst/video/gstvideometa.h>
+#include <gst/video/video.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "colorhisttrack/image.h"
+#include "colorhisttrack/types.h"
+#include "synth.h"
+
+namespace gsttest
+{
+
+// Initialises GStreamer once for the test binary.
+class GstEnvironment : public testing::Environment
+{
+public:
+    void SetUp() override { gst_init(nullptr, nullptr); }
+};
+
+inline const char *gstFormatName(cht::PixelFormat f)
+{
+    return cht::pixelFormatName(f);
+}
+
+inline std::string capsString(cht::PixelFormat f, int width, int height, int fps = 25)
+{
+    return "video/x-raw,format=" + std::string(gstFormatName(f)) + ",width=" + std::to_string(width)
+        + ",height=" + std::to_string(height) + ",framerate=" + std::to_string(fps) + "/1";
+}
+
+// A buffer holding frame `n` of `gen` in `format`, laid out as GstVideoInfo wants it
+// (strides rounded up to 4 bytes), with PTS n/25 s.
+inline GstBuffer *frameBuffer(
+    const cht::synth::SequenceGenerator &gen, int n, cht::PixelFormat format)
+{
+    const int w = gen.spec().width, h = gen.spec().height;
+    std::vector<std::uint8_t> rgb, data;
+    gen.render(n, rgb);
+    cht::synth::convertFrame(rgb, w, h, format, data);
+    const cht::ImageView src = cht::synth::viewFrame(data, w, h, format);
+    GstVideoInfo info;
+    gst_video_info_set_format(&info, gst_video_format_from_string(gstFormatName(format)), w, h);
+    GstBuffer *buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&info), nullptr);
+    GstVideoFrame frame;
+    gst_video_frame_map(&frame, &info, buf, GST_MAP_WRITE);
+    const int planes = GST_VIDEO_FRAME_N_PLANES(&frame);
+    for (int p = 0; p < planes; ++p) {
+        const int rows = GST_VIDEO_FRAME_COMP_HEIGHT(&frame, p);
+        const int bytes = std::min(src.strides[p], GST_VIDEO_FRAME_PLANE_STRIDE(&frame, p));
+        for (int y = 0; y < rows; ++y)
+            memcpy(static_cast<std::uint8_t *>(GST_VIDEO_FRAME_PLANE_DATA(&frame, p))
+                    + static_cast<std::size_t>(y) * GST_VIDEO_FRAME_PLANE_STRIDE(&frame, p),
+                src.planes[p] + static_cast<std::size_t>(y) * src.strides[p], bytes);
+    }
+    gst_video_frame_unmap(&frame);
+    GST_BUFFER_PTS(buf) = gst_util_uint64_scale(n, GST_SECOND, 25);
+    GST_BUFFER_DURATION(buf) = GST_SECOND / 25;
+    return buf;
+}
+
+struct Roi {
+    int id;
+    std::string type;
+    cht::Box box;
+    double confidence;
+};
+
+inline std::vector<Roi> roisOf(GstBuffer *buf)
+{
+    std::vector<Roi> out;
+    gpointer state = nullptr;
+    GstMeta *meta;
+    while ((meta = gst_buffer_iterate_meta_filtered(
+                buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
+        auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
+        double confidence = -1;
+        if (GstStructure *s = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack"))
+            gst_structure_get_double(s, "confidence", &confidence);
+        out.push_back(Roi{roi->id, g_quark_to_string(roi->roi_type),
+            cht::Box{static_cast<int>(roi->x), static_cast<int>(roi->y), static_cast<int>(roi->w),
+                static_cast<int>(roi->h)},
+            confidence});
+    }
+    return out;
+}
+
+inline const Roi *findRoi(const std::vector<Roi> &rois, int id)
+{
+    for (const Roi &r : rois)
+        if (r.id == id)
+            return &r;
+    return nullptr;
+}
+
+// Collects the messages posted on the bus of the element under test.
+class BusWatch
+{
+public:
+    explicit BusWatch(GstElement *element)
+        : bus_(gst_bus_new())
+        , element_(element)
+    {
+        gst_element_set_bus(element, bus_);
+    }
+    ~BusWatch()
+    {
+        gst_element_set_bus(element_, nullptr);
+        gst_object_unref(bus_);
+    }
+    // Pops every pending message; returns the structures' names with the message type.
+    std::vector<GstMessage *> drain()
+    {
+        std::vector<GstMessage *> out;
+        while (GstMessage *m = gst_bus_pop(bus_))
+            out.push_back(m);
+        return out;
+    }
+    // Count of warnings whose text contains `needle`; messages are consumed.
+    int warningsContaining(const std::string &needle)
+    {
+        int n = 0;
+        for (GstMessage *m : drain()) {
+            if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_WARNING) {
+                GError *err = nullptr;
+                gchar *debug = nullptr;
+                gst_message_parse_warning(m, &err, &debug);
+                if (std::string(err->message).find(needle) != std::string::npos)
+                    ++n;
+                g_error_free(err);
+                g_free(debug);
+            }
+            gst_message_unref(m);
+        }
+        return n;
+    }
+
+private:
+    GstBus *bus_;
+    GstElement *element_;
+};
+
+} // namespace gsttest

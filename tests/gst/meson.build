@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Element tests. Harness tests see only this build's plugin (no system plugins) and a private
+# registry; pipeline tests add the system plugins they need (decoders, muxers, sinks).
+harness_env = environment()
+harness_env.set('GST_PLUGIN_SYSTEM_PATH_1_0', '')
+harness_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'gst')
+harness_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-harness.bin')
+harness_env.set('GST_PLUGIN_LOADING_WHITELIST', 'gstreamer:colorhisttrack')
+harness_env.set('GST_DEBUG', '*:2')
+
+pipeline_env = environment()
+pipeline_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'gst')
+pipeline_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-pipeline.bin')
+pipeline_env.set('GST_DEBUG', '*:2')
+
+gst_test_deps = [synth_dep, gtest_dep, gst_dep, gstvideo_dep, gstcheck_dep, chtmeta_dep]
+
+harness_tests = {
+  'colorhisttrack' : 'test_colorhisttrack.cpp',
+}
+foreach name, src : harness_tests
+  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps)
+  test('gst-' + name, exe, env : harness_env, suite : 'gst', timeout : 300,
+    depends : gstcolorhisttrack)
+endforeach

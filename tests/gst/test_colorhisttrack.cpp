@@ -1,0 +1,506 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// GstHarness tests of the colorhisttrack element: formats, ids, properties and signals while
+// playing, navigation, upstream seeds, bad input, resolution changes and flushes.
+#include <gst/video/navigation.h>
+
+#include "colorhisttrack/boxlist.h"
+#include "gstchtfingerprintmeta.h"
+#include "gsttest.h"
+
+using namespace gsttest;
+using cht::Box;
+using cht::PixelFormat;
+
+namespace
+{
+
+cht::synth::SequenceGenerator scene(int targets = 1, int frames = 40, std::uint32_t seed = 11)
+{
+    cht::synth::SequenceSpec spec = cht::synth::defaultScene(320, 240, frames, targets, seed);
+    return cht::synth::SequenceGenerator(spec);
+}
+
+GstHarness *makeHarness(const char *launch, PixelFormat format, int w = 320, int h = 240)
+{
+    GstHarness *h_ = gst_harness_new_parse(launch);
+    gst_harness_set_src_caps_str(h_, capsString(format, w, h).c_str());
+    return h_;
+}
+
+GstElement *trackerOf(GstHarness *h)
+{
+    // gst_harness_new_parse wraps the element in a bin; find colorhisttrack inside.
+    if (GST_IS_BIN(h->element))
+        return gst_bin_get_by_name(GST_BIN(h->element), "t");
+    return GST_ELEMENT(gst_object_ref(h->element));
+}
+
+} // namespace
+
+class Formats : public testing::TestWithParam<PixelFormat>
+{
+};
+
+TEST_P(Formats, TracksTheGeneratedTarget)
+{
+    const PixelFormat format = GetParam();
+    auto gen = scene();
+    const Box start = gen.truth(0, 0);
+    const std::string launch
+        = "colorhisttrack name=t search-radius=16 roi=\"" + cht::formatBoxList({start}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), format);
+    double sumOverlap = 0;
+    for (int n = 0; n < 30; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, format));
+        ASSERT_NE(out, nullptr);
+        const auto rois = roisOf(out);
+        ASSERT_EQ(rois.size(), 1u) << "frame " << n;
+        EXPECT_EQ(rois[0].id, 1);
+        EXPECT_EQ(rois[0].type, "object");
+        EXPECT_GE(rois[0].confidence, 0.0);
+        EXPECT_LE(rois[0].confidence, 1.0);
+        if (n == 0) {
+            EXPECT_EQ(rois[0].box, start);
+        }
+        sumOverlap += cht::overlap(rois[0].box, gen.truth(0, n));
+        gst_buffer_unref(out);
+    }
+    EXPECT_GT(sumOverlap / 30, 0.6) << cht::pixelFormatName(format);
+    gst_harness_teardown(h);
+}
+
+INSTANTIATE_TEST_SUITE_P(Caps, Formats,
+    testing::Values(PixelFormat::RGB, PixelFormat::BGR, PixelFormat::RGBx, PixelFormat::BGRx,
+        PixelFormat::xRGB, PixelFormat::xBGR, PixelFormat::RGBA, PixelFormat::BGRA,
+        PixelFormat::ARGB, PixelFormat::ABGR, PixelFormat::GRAY8, PixelFormat::I420,
+        PixelFormat::NV12),
+    [](const testing::TestParamInfo<PixelFormat> &info) {
+        return std::string(cht::pixelFormatName(info.param));
+    });
+
+TEST(ColorHistTrack, RefusesUnsupportedCaps)
+{
+    GstHarness *h = gst_harness_new("colorhisttrack");
+    GstCaps *caps
+        = gst_caps_from_string("video/x-raw,format=YUY2,width=320,height=240,framerate=25/1");
+    GstPad *sink = gst_element_get_static_pad(h->element, "sink");
+    EXPECT_FALSE(gst_pad_query_accept_caps(sink, caps));
+    gst_object_unref(sink);
+    gst_caps_unref(caps);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, SeveralTargetsKeepTheirIds)
+{
+    auto gen = scene(3);
+    std::vector<Box> starts = {gen.truth(0, 0), gen.truth(1, 0), gen.truth(2, 0)};
+    const std::string launch = "colorhisttrack name=t search-radius=16 threads=2 roi=\""
+        + cht::formatBoxList(starts) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    for (int n = 0; n < 20; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        const auto rois = roisOf(out);
+        ASSERT_EQ(rois.size(), 3u);
+        for (int t = 0; t < 3; ++t) {
+            const Roi *r = findRoi(rois, t + 1);
+            ASSERT_NE(r, nullptr);
+            EXPECT_GT(cht::overlap(r->box, gen.truth(t, n)), 0.3)
+                << "target " << t << " frame " << n;
+        }
+        gst_buffer_unref(out);
+    }
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, PostsMessagesWithTimesAndTargets)
+{
+    auto gen = scene();
+    const std::string launch
+        = "colorhisttrack name=t roi=\"" + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    for (int n = 0; n < 3; ++n)
+        gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB)));
+    int seen = 0;
+    for (GstMessage *m : bus.drain()) {
+        const GstStructure *s = gst_message_get_structure(m);
+        if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ELEMENT
+            && gst_structure_has_name(s, "colorhisttrack")) {
+            guint64 ts = 0, rt = 0, st = 0, dur = 0;
+            EXPECT_TRUE(gst_structure_get_uint64(s, "timestamp", &ts));
+            EXPECT_TRUE(gst_structure_get_uint64(s, "running-time", &rt));
+            EXPECT_TRUE(gst_structure_get_uint64(s, "stream-time", &st));
+            EXPECT_TRUE(gst_structure_get_uint64(s, "duration", &dur));
+            EXPECT_EQ(ts, gst_util_uint64_scale(seen, GST_SECOND, 25));
+            EXPECT_EQ(dur, GST_SECOND / 25);
+            const GValue *targets = gst_structure_get_value(s, "targets");
+            ASSERT_TRUE(GST_VALUE_HOLDS_LIST(targets));
+            ASSERT_EQ(gst_value_list_get_size(targets), 1u);
+            const GstStructure *target
+                = gst_value_get_structure(gst_value_list_get_value(targets, 0));
+            guint id = 0;
+            gint x = 0, width = 0;
+            double confidence = -1;
+            EXPECT_TRUE(gst_structure_get_uint(target, "id", &id));
+            EXPECT_TRUE(gst_structure_get_int(target, "x", &x));
+            EXPECT_TRUE(gst_structure_get_int(target, "width", &width));
+            EXPECT_TRUE(gst_structure_get_double(target, "confidence", &confidence));
+            EXPECT_STREQ(gst_structure_get_string(target, "state"), "tracking");
+            EXPECT_EQ(id, 1u);
+            EXPECT_EQ(width, gen.truth(0, 0).width);
+            ++seen;
+        }
+        gst_message_unref(m);
+    }
+    EXPECT_EQ(seen, 3);
+    // updates=none silences them.
+    g_object_set(t, "updates", 2, nullptr);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 3, PixelFormat::RGB)));
+    for (GstMessage *m : bus.drain()) {
+        EXPECT_FALSE(gst_structure_has_name(gst_message_get_structure(m), "colorhisttrack"));
+        gst_message_unref(m);
+    }
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, SignalsAddAndRemoveTargets)
+{
+    auto gen = scene(2);
+    GstHarness *h = makeHarness("colorhisttrack name=t search-radius=16", PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB));
+    EXPECT_TRUE(roisOf(out).empty());
+    gst_buffer_unref(out);
+
+    const Box a = gen.truth(0, 1), b = gen.truth(1, 1);
+    guint ida = 0, idb = 0, bad = 99;
+    g_signal_emit_by_name(t, "add-target", a.x, a.y, a.width, a.height, &ida);
+    g_signal_emit_by_name(t, "add-target", b.x, b.y, b.width, b.height, &idb);
+    g_signal_emit_by_name(t, "add-target", 5000, 5000, 10, 10, &bad);
+    EXPECT_EQ(ida, 1u);
+    EXPECT_EQ(idb, 2u);
+    EXPECT_EQ(bad, 0u);
+    EXPECT_EQ(bus.warningsContaining("outside"), 1);
+
+    out = gst_harness_push_and_pull(h, frameBuffer(gen, 1, PixelFormat::RGB));
+    auto rois = roisOf(out);
+    ASSERT_EQ(rois.size(), 2u);
+    EXPECT_EQ(findRoi(rois, 1)->box, a);
+    EXPECT_EQ(findRoi(rois, 2)->box, b);
+    gst_buffer_unref(out);
+
+    gboolean removed = FALSE;
+    g_signal_emit_by_name(t, "remove-target", 1u, &removed);
+    EXPECT_TRUE(removed);
+    g_signal_emit_by_name(t, "remove-target", 42u, &removed);
+    EXPECT_FALSE(removed);
+    out = gst_harness_push_and_pull(h, frameBuffer(gen, 2, PixelFormat::RGB));
+    rois = roisOf(out);
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].id, 2);
+    gst_buffer_unref(out);
+
+    // Ids are never reused: the next target is 3.
+    guint idc = 0;
+    g_signal_emit_by_name(t, "add-target", a.x, a.y, a.width, a.height, &idc);
+    EXPECT_EQ(idc, 3u);
+    g_signal_emit_by_name(t, "clear-targets");
+    out = gst_harness_push_and_pull(h, frameBuffer(gen, 3, PixelFormat::RGB));
+    EXPECT_TRUE(roisOf(out).empty());
+    gst_buffer_unref(out);
+    guint count = 99;
+    g_object_get(t, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 0u);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, PropertyChangesWhilePlaying)
+{
+    auto gen = scene();
+    const std::string launch = "colorhisttrack name=t search-radius=16 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    int n = 0;
+    auto step = [&]() {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        auto rois = roisOf(out);
+        gst_buffer_unref(out);
+        ++n;
+        return rois;
+    };
+    for (int i = 0; i < 5; ++i)
+        ASSERT_EQ(step().size(), 1u);
+    // Model parameters: the target is relearned where it is and keeps its id.
+    g_object_set(
+        t, "color-bits", 5, "color-space", GST_CHT_COLOR_SPACE_HSV, "search-radius", 24, nullptr);
+    for (int i = 0; i < 5; ++i) {
+        auto rois = step();
+        ASSERT_EQ(rois.size(), 1u);
+        EXPECT_EQ(rois[0].id, 1);
+        EXPECT_GT(cht::overlap(rois[0].box, gen.truth(0, n - 1)), 0.5);
+    }
+    // k = 7 is invalid for three channels: refused with one warning, tracking goes on.
+    g_object_set(t, "color-bits", 7, nullptr);
+    for (int i = 0; i < 3; ++i)
+        ASSERT_EQ(step().size(), 1u);
+    EXPECT_EQ(bus.warningsContaining("k = 7"), 1);
+    // roi replaces the targets with new ones.
+    const Box c = gen.truth(0, n);
+    g_object_set(t, "roi", cht::formatBoxList({c}).c_str(), nullptr);
+    auto rois = step();
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].id, 2);
+    EXPECT_EQ(rois[0].box, c);
+    // Another label.
+    g_object_set(t, "label", "drone", nullptr);
+    rois = step();
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].type, "drone");
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, MalformedRoiIsRefusedWithAWarning)
+{
+    auto gen = scene();
+    const Box start = gen.truth(0, 0);
+    const std::string launch = "colorhisttrack name=t roi=\"" + cht::formatBoxList({start}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    for (const char *bad : {"1,2,3", "a,b,c,d", "10,10,0,5", "1,2,3,4,5", "1,2,3,4;;x"}) {
+        g_object_set(t, "roi", bad, nullptr);
+        EXPECT_EQ(bus.warningsContaining("Ignoring roi"), 1) << bad;
+    }
+    gchar *roi = nullptr;
+    g_object_get(t, "roi", &roi, nullptr);
+    EXPECT_EQ(std::string(roi), cht::formatBoxList({start})); // the good value stays
+    g_free(roi);
+    // A well-formed box outside the frame: a warning at the next frame, the stream goes on.
+    g_object_set(t, "roi", "1000,1000,20,20", nullptr);
+    GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, 1, PixelFormat::RGB));
+    ASSERT_NE(out, nullptr);
+    EXPECT_TRUE(roisOf(out).empty());
+    gst_buffer_unref(out);
+    EXPECT_EQ(bus.warningsContaining("outside"), 1);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, MouseDragStartsAndRightClickRemoves)
+{
+    auto gen = scene();
+    GstHarness *h = makeHarness("colorhisttrack name=t search-radius=16", PixelFormat::RGB);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    const Box b = gen.truth(0, 1);
+    // A drag from one corner to the other, as a video sink sends it upstream.
+    EXPECT_TRUE(gst_harness_push_upstream_event(h,
+        gst_navigation_event_new_mouse_button_press(
+            1, b.x + b.width, b.y + b.height, GST_NAVIGATION_MODIFIER_NONE)));
+    EXPECT_TRUE(gst_harness_push_upstream_event(
+        h, gst_navigation_event_new_mouse_move(b.x + 5, b.y + 5, GST_NAVIGATION_MODIFIER_NONE)));
+    EXPECT_TRUE(gst_harness_push_upstream_event(h,
+        gst_navigation_event_new_mouse_button_release(1, b.x, b.y, GST_NAVIGATION_MODIFIER_NONE)));
+    // The event went on upstream.
+    guint navigation = 0;
+    while (GstEvent *e = gst_harness_try_pull_upstream_event(h)) {
+        if (GST_EVENT_TYPE(e) == GST_EVENT_NAVIGATION)
+            ++navigation;
+        gst_event_unref(e);
+    }
+    EXPECT_EQ(navigation, 3u);
+    GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, 1, PixelFormat::RGB));
+    auto rois = roisOf(out);
+    gst_buffer_unref(out);
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].id, 1);
+    EXPECT_EQ(rois[0].box, b);
+    // A click (no drag) starts nothing.
+    gst_harness_push_upstream_event(
+        h, gst_navigation_event_new_mouse_button_press(1, 10, 10, GST_NAVIGATION_MODIFIER_NONE));
+    gst_harness_push_upstream_event(
+        h, gst_navigation_event_new_mouse_button_release(1, 11, 11, GST_NAVIGATION_MODIFIER_NONE));
+    out = gst_harness_push_and_pull(h, frameBuffer(gen, 2, PixelFormat::RGB));
+    rois = roisOf(out);
+    gst_buffer_unref(out);
+    ASSERT_EQ(rois.size(), 1u);
+    // Right-click inside the target removes it.
+    const Box now = rois[0].box;
+    gst_harness_push_upstream_event(h,
+        gst_navigation_event_new_mouse_button_press(
+            3, now.x + now.width / 2.0, now.y + now.height / 2.0, GST_NAVIGATION_MODIFIER_NONE));
+    out = gst_harness_push_and_pull(h, frameBuffer(gen, 3, PixelFormat::RGB));
+    EXPECT_TRUE(roisOf(out).empty());
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, UpstreamRoiSeedsTargets)
+{
+    auto gen = scene(2);
+    GstHarness *h = makeHarness(
+        "colorhisttrack name=t seed-roi-type=person search-radius=16", PixelFormat::RGB);
+    for (int n = 0; n < 6; ++n) {
+        GstBuffer *in = frameBuffer(gen, n, PixelFormat::RGB);
+        // A "detector" reports target 0 on every frame, and target 1 from frame 3 on, plus
+        // a box of another type that must be ignored.
+        const Box d0 = gen.truth(0, n), d1 = gen.truth(1, n);
+        gst_buffer_add_video_region_of_interest_meta(in, "person", d0.x, d0.y, d0.width, d0.height);
+        if (n >= 3)
+            gst_buffer_add_video_region_of_interest_meta(
+                in, "person", d1.x, d1.y, d1.width, d1.height);
+        gst_buffer_add_video_region_of_interest_meta(in, "car", 0, 0, 30, 30);
+        GstBuffer *out = gst_harness_push_and_pull(h, in);
+        std::vector<Roi> ours;
+        for (const Roi &r : roisOf(out))
+            if (r.type == "object")
+                ours.push_back(r);
+        gst_buffer_unref(out);
+        ASSERT_EQ(ours.size(), n >= 3 ? 2u : 1u) << "frame " << n;
+        EXPECT_EQ(findRoi(ours, 1)->id, 1); // the detection overlapping a target starts none
+        if (n == 3) {
+            EXPECT_EQ(findRoi(ours, 2)->box, d1);
+        }
+    }
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, ResolutionChangeRescalesTargets)
+{
+    auto gen = scene();
+    const Box start = gen.truth(0, 0);
+    const std::string launch = "colorhisttrack name=t roi=\"" + cht::formatBoxList({start}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, 1, PixelFormat::RGB));
+    const Box before = roisOf(out).at(0).box;
+    gst_buffer_unref(out);
+
+    // Same scene at twice the size: the box doubles and the target goes on with its id.
+    cht::synth::SequenceSpec big = cht::synth::defaultScene(640, 480, 40, 1, 11);
+    cht::synth::SequenceGenerator bigGen(big);
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::RGB, 640, 480).c_str());
+    out = gst_harness_push_and_pull(h, frameBuffer(bigGen, 2, PixelFormat::RGB));
+    auto rois = roisOf(out);
+    gst_buffer_unref(out);
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].id, 1);
+    EXPECT_EQ(rois[0].box, (Box{before.x * 2, before.y * 2, before.width * 2, before.height * 2}));
+    // And down to a size where the box falls off: no crash, a warning, the stream goes on.
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::GRAY8, 64, 48).c_str());
+    cht::synth::SequenceGenerator tiny(cht::synth::defaultScene(64, 48, 5, 1, 2));
+    for (int n = 0; n < 3; ++n) {
+        out = gst_harness_push_and_pull(h, frameBuffer(tiny, n, PixelFormat::GRAY8));
+        ASSERT_NE(out, nullptr);
+        gst_buffer_unref(out);
+    }
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, FlushKeepsTargetsAndIds)
+{
+    auto gen = scene();
+    const std::string launch = "colorhisttrack name=t search-radius=16 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    for (int n = 0; n < 5; ++n)
+        gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB)));
+    EXPECT_TRUE(gst_harness_push_event(h, gst_event_new_flush_start()));
+    EXPECT_TRUE(gst_harness_push_event(h, gst_event_new_flush_stop(TRUE)));
+    GstSegment segment;
+    gst_segment_init(&segment, GST_FORMAT_TIME);
+    EXPECT_TRUE(gst_harness_push_event(h, gst_event_new_segment(&segment)));
+    // After the flush the stream goes on a few frames later (a short seek forward).
+    for (int n = 8; n < 14; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        auto rois = roisOf(out);
+        gst_buffer_unref(out);
+        ASSERT_EQ(rois.size(), 1u);
+        EXPECT_EQ(rois[0].id, 1);
+        EXPECT_GT(cht::overlap(rois[0].box, gen.truth(0, n)), 0.5) << "frame " << n;
+    }
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, RestartStartsClean)
+{
+    auto gen = scene();
+    const std::string launch = "colorhisttrack name=t search-radius=16 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    guint id = 0;
+    g_signal_emit_by_name(t, "add-target", 0, 0, 40, 40, &id);
+    EXPECT_EQ(id, 2u);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    gst_element_set_state(h->element, GST_STATE_NULL);
+    gst_harness_play(h);
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::RGB, 320, 240).c_str());
+    GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB));
+    auto rois = roisOf(out);
+    gst_buffer_unref(out);
+    ASSERT_EQ(rois.size(), 1u); // the roi property again, the signal's target gone
+    EXPECT_EQ(rois[0].id, 1);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, OccludedTargetIsLostAndReacquired)
+{
+    cht::synth::SequenceSpec spec = cht::synth::defaultScene(320, 240, 70, 1, 5);
+    spec.targets[0].vx = 1.0;
+    spec.targets[0].vy = 0.5;
+    spec.targets[0].occludedFrom = 20;
+    spec.targets[0].occludedTo = 40;
+    cht::synth::SequenceGenerator gen(spec);
+    const std::string launch = "colorhisttrack name=t search-radius=12 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    int lostAt = -1, backAt = -1;
+    for (int n = 0; n < 70; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        const auto rois = roisOf(out);
+        gst_buffer_unref(out);
+        for (GstMessage *m : bus.drain()) {
+            const GstStructure *s = gst_message_get_structure(m);
+            if (s && gst_structure_has_name(s, "target-lost"))
+                lostAt = n;
+            if (s && gst_structure_has_name(s, "target-reacquired"))
+                backAt = n;
+            gst_message_unref(m);
+        }
+        if (n < 20) {
+            EXPECT_EQ(rois.size(), 1u) << n;
+        }
+        if (lostAt >= 0 && backAt < 0) {
+            EXPECT_TRUE(rois.empty()) << "lost target has no ROI meta, frame " << n;
+        }
+        if (n >= 45) {
+            ASSERT_EQ(rois.size(), 1u) << n;
+            EXPECT_EQ(rois[0].id, 1);
+            EXPECT_GT(cht::overlap(rois[0].box, gen.truth(0, n)), 0.5) << n;
+        }
+    }
+    EXPECT_GE(lostAt, 20);
+    EXPECT_LT(lostAt, 26);
+    EXPECT_GE(backAt, 40);
+    EXPECT_LT(backAt, 45);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+int main(int argc, char **argv)
+{
+    testing::InitGoogleTest(&argc, argv);
+    testing::AddGlobalTestEnvironment(new GstEnvironment);
+    return RUN_ALL_TESTS();
+}
