@@ -34,12 +34,13 @@ if build_gst
   subdir('gst')
 endif
 
-if gtest_dep.found()
-  subdir('tests')
-endif
-
+chtgen = disabler()
 if not get_option('examples').disabled()
   subdir('examples')
+endif
+
+if gtest_dep.found()
+  subdir('tests')
 endif
 
 summary({

@@ -6,6 +6,7 @@ core_sources = files(
   'src/histogram.cpp',
   'src/multitracker.cpp',
   'src/threadpool.cpp',
+  'src/tiles.cpp',
   'src/image.cpp',
   'src/quantize.cpp',
   'src/search.cpp',

@@ -1,1 +1,6 @@
 # SPDX-License-Identifier: LGPL-2.1-or-later
+# The sequence generator (used by the demo, the tests and the benchmark) and the examples.
+opencv_codecs_dep = dependency('opencv4', required : get_option('examples'))
+if opencv_codecs_dep.found()
+  chtgen = executable('chtgen', 'chtgen.cpp', dependencies : [synth_dep, opencv_codecs_dep])
+endif

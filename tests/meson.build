@@ -5,6 +5,9 @@ core_tests = {
   'weights' : 'core/test_weights.cpp',
   'search' : 'core/test_search.cpp',
   'tracker' : 'core/test_tracker.cpp',
+  'tiles' : 'core/test_tiles.cpp',
+  'boxlist' : 'core/test_boxlist.cpp',
+  'multitracker' : 'core/test_multitracker.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test-core-' + name, src, dependencies : [synth_dep, gtest_dep])

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# The main job on an embedded default: installs what is needed, builds, generates a clip of
+# three coloured targets moving over a textured background, encodes it to an AVI file, and runs
+# it through the real pipeline (filesrc ! decodebin ! colorhisttrack ! weightoverlay ! encoder)
+# into an annotated WebM video. Usage: scripts/demo.sh [output-dir]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/demo}
+./scripts/install-deps.sh
+[ -f build/build.ninja ] || meson setup build
+meson compile -C build >/dev/null
+mkdir -p "$out"
+width=640 height=480 frames=150
+# Seed 8: three targets whose paths never cross (crossing targets are discussed in
+# docs/algorithm.md under limitations). The start boxes are 6 px too large on each side, as
+# a user's drag would be, so the weight view shows background pixels dark inside them.
+roi=$(build/examples/chtgen --width $width --height $height --frames $frames --targets 3 \
+        --seed 8 --raw "$out/clip.rgb" --print-roi --roi-margin 6)
+export GST_PLUGIN_PATH="$PWD/build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+
+gst-launch-1.0 -q filesrc location="$out/clip.rgb" \
+  ! rawvideoparse width=$width height=$height format=rgb framerate=25/1 \
+  ! videoconvert ! jpegenc quality=90 ! avimux ! filesink location="$out/input.avi"
+rm -f "$out/clip.rgb"
+
+gst-launch-1.0 -q filesrc location="$out/input.avi" ! decodebin \
+  ! colorhisttrack roi="$roi" ! weightoverlay draw-grid=true ! tee name=t \
+  t. ! queue ! videoconvert ! vp8enc deadline=1 target-bitrate=2000000 ! webmmux \
+     ! filesink location="$out/tracked.webm" \
+  t. ! queue ! videoconvert ! jpegenc quality=85 ! multifilesink location="$out/frame-%03d.jpg"
+# Keep one still (frame 90) as a picture of the result.
+mv "$out/frame-090.jpg" "$out/tracked-frame.jpg"
+rm -f "$out"/frame-*.jpg
+
+echo "input clip:      $out/input.avi ($frames frames, ${width}x${height}, targets start at $roi)"
+echo "annotated video: $out/tracked.webm"
+echo "one frame of it: $out/tracked-frame.jpg"

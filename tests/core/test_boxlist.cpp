@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// The roi property's box-list syntax: good strings, and every kind of bad one with its message.
+#include <gtest/gtest.h>
+
+#include "colorhisttrack/boxlist.h"
+
+using namespace cht;
+
+TEST(BoxList, ParsesOneOrManyBoxes)
+{
+    std::string error;
+    auto one = parseBoxList("100,120,40,80", &error);
+    ASSERT_TRUE(one);
+    ASSERT_EQ(one->size(), 1u);
+    EXPECT_EQ((*one)[0], (Box{100, 120, 40, 80}));
+    auto two = parseBoxList(" 100, 120 ,40,80 ; 300,200,30,60;", &error);
+    ASSERT_TRUE(two);
+    ASSERT_EQ(two->size(), 2u);
+    EXPECT_EQ((*two)[1], (Box{300, 200, 30, 60}));
+    auto none = parseBoxList("  ", &error);
+    ASSERT_TRUE(none);
+    EXPECT_TRUE(none->empty());
+    // Negative corners parse; whether the box is in the frame is decided against the frame.
+    EXPECT_TRUE(parseBoxList("-5,-5,20,20", &error));
+    EXPECT_EQ(formatBoxList(*two), "100,120,40,80;300,200,30,60");
+}
+
+TEST(BoxList, RefusesMalformedStringsAndSaysWhy)
+{
+    struct Bad {
+        const char *text;
+        const char *message;
+    };
+    for (const Bad &b :
+        {Bad{"1,2,3", "does not have the form"}, Bad{"1,2,3,4,5", "does not have the form"},
+            Bad{"a,2,3,4", "x is not an integer"}, Bad{"1,2,3,4;5,b,6,7", "box 2"},
+            Bad{"1,2,0,4", "must be positive"}, Bad{"1,2,3,-4", "must be positive"},
+            Bad{"1,2,3,4;;", "box 2"}, Bad{"1.5,2,3,4", "x is not an integer"},
+            Bad{"99999999999,2,3,4", "x is not an integer"}}) {
+        std::string error;
+        EXPECT_FALSE(parseBoxList(b.text, &error)) << b.text;
+        EXPECT_NE(error.find(b.message), std::string::npos) << b.text << ": " << error;
+    }
+}
