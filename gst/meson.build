@@ -18,6 +18,7 @@ pkg.generate(chtmeta_lib,
 
 plugin_sources = files(
   'gstcolorhisttrack.cpp',
+  'gsttileservo.cpp',
   'gstweightoverlay.cpp',
   'plugin.cpp',
   'videoview.cpp',

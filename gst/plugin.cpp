@@ -3,12 +3,14 @@
 #include <gst/gst.h>
 
 #include "gstcolorhisttrack.h"
+#include "gsttileservo.h"
 #include "gstweightoverlay.h"
 
 static gboolean plugin_init(GstPlugin *plugin)
 {
     gboolean ok = FALSE;
     ok |= GST_ELEMENT_REGISTER(colorhisttrack, plugin);
+    ok |= GST_ELEMENT_REGISTER(tileservo, plugin);
     ok |= GST_ELEMENT_REGISTER(weightoverlay, plugin);
     return ok;
 }

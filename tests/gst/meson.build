@@ -13,10 +13,13 @@ pipeline_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'gst')
 pipeline_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-pipeline.bin')
 pipeline_env.set('GST_DEBUG', '*:2')
 
-gst_test_deps = [synth_dep, gtest_dep, gst_dep, gstvideo_dep, gstcheck_dep, chtmeta_dep]
+util_dep = cpp.find_library('util')
+gst_test_deps = [synth_dep, gtest_dep, gst_dep, gstvideo_dep, gstcheck_dep, chtmeta_dep, util_dep]
 
 harness_tests = {
   'colorhisttrack' : 'test_colorhisttrack.cpp',
+  'tileservo' : 'test_tileservo.cpp',
+  'weightoverlay' : 'test_weightoverlay.cpp',
 }
 foreach name, src : harness_tests
   exe = executable('test-gst-' + name, src, dependencies : gst_test_deps)
