@@ -4,7 +4,6 @@
 harness_env = environment()
 harness_env.set('GST_PLUGIN_SYSTEM_PATH_1_0', '')
 harness_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'gst')
-harness_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-harness.bin')
 harness_env.set('GST_PLUGIN_LOADING_WHITELIST', 'gstreamer:colorhisttrack')
 harness_env.set('GST_DEBUG', '*:2')
 
@@ -23,6 +22,9 @@ harness_tests = {
 }
 foreach name, src : harness_tests
   exe = executable('test-gst-' + name, src, dependencies : gst_test_deps)
-  test('gst-' + name, exe, env : harness_env, suite : 'gst', timeout : 300,
+  # One registry file per test: tests run in parallel and must not rewrite each other's.
+  env = harness_env
+  env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
+  test('gst-' + name, exe, env : env, suite : 'gst', timeout : 300,
     depends : gstcolorhisttrack)
 endforeach
