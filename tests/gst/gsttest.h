@@ -107,13 +107,14 @@ class BusWatch
 public:
     explicit BusWatch(GstElement *element)
         : bus_(gst_bus_new())
-        , element_(element)
+        , element_(GST_ELEMENT(gst_object_ref(element)))
     {
         gst_element_set_bus(element, bus_);
     }
     ~BusWatch()
     {
         gst_element_set_bus(element_, nullptr);
+        gst_object_unref(element_);
         gst_object_unref(bus_);
     }
     // Pops every pending message; returns the structures' names with the message type.
