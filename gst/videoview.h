@@ -17,7 +17,8 @@ std::optional<cht::PixelFormat> toPixelFormat(GstVideoFormat format);
 cht::ImageView viewOf(const GstVideoFrame &frame);
 
 // The caps string listing every format the core reads.
+// Native YUV first: decoders and cameras then hand their own format over without converting.
 #define CHT_VIDEO_FORMATS                                                                          \
-    "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, GRAY8, I420, NV12 }"
+    "{ I420, NV12, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, GRAY8 }"
 
 } // namespace chtgst

@@ -27,3 +27,18 @@ endif
 if build_gst and gstcheck_dep.found()
   subdir('gst')
 endif
+
+# Docs that cannot drift: every pipeline in the docs runs, and the element reference matches
+# the registry (and gst-inspect-1.0 shows every property with its documentation).
+debian_python = find_program('/usr/bin/python3', required : false)
+if build_gst and debian_python.found() and chtgen.found()
+  docs_env = environment()
+  docs_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-docs.bin')
+  test('doc-pipelines', debian_python,
+    args : [files('run-doc-pipelines.py'), meson.project_source_root(), meson.project_build_root()],
+    env : docs_env, depends : [gstcolorhisttrack, chtgen], suite : 'docs', timeout : 600)
+  test('element-reference', debian_python,
+    args : [meson.project_source_root() / 'tools' / 'element-reference.py',
+            meson.project_build_root(), '--check', meson.project_source_root() / 'docs' / 'elements.md'],
+    env : docs_env, depends : gstcolorhisttrack, suite : 'docs')
+endif

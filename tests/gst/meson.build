@@ -9,7 +9,6 @@ harness_env.set('GST_DEBUG', '*:2')
 
 pipeline_env = environment()
 pipeline_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'gst')
-pipeline_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-pipeline.bin')
 pipeline_env.set('GST_DEBUG', '*:2')
 
 util_dep = cpp.find_library('util')
@@ -26,5 +25,17 @@ foreach name, src : harness_tests
   env = harness_env
   env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
   test('gst-' + name, exe, env : env, suite : 'gst', timeout : 300,
+    depends : gstcolorhisttrack)
+endforeach
+
+gstapp_dep = dependency('gstreamer-app-1.0', version : gst_req)
+pipeline_tests = {
+  'pipelines' : 'test_pipelines.cpp',
+}
+foreach name, src : pipeline_tests
+  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps + [gstapp_dep])
+  env = pipeline_env
+  env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
+  test('gst-' + name, exe, env : env, suite : 'pipeline', timeout : 600,
     depends : gstcolorhisttrack)
 endforeach

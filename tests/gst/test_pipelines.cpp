@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// End-to-end pipelines as gst-launch-1.0 would build them (gst_parse_launch): generated
+// sequences are encoded to real files, decoded by decodebin, tracked in each input format, and
+// every frame's ROI meta is checked against ground truth.
+#include <gst/app/gstappsink.h>
+#include <gst/app/gstappsrc.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "colorhisttrack/boxlist.h"
+#include "gsttest.h"
+
+using namespace gsttest;
+using cht::Box;
+
+namespace
+{
+
+std::string tempPath(const std::string &name)
+{
+    return (
+        std::filesystem::temp_directory_path() / ("cht-" + std::to_string(getpid()) + "-" + name))
+        .string();
+}
+
+// Runs a pipeline to EOS; fails the test on an error message.
+void runToEos(GstElement *pipeline)
+{
+    ASSERT_NE(gst_element_set_state(pipeline, GST_STATE_PLAYING), GST_STATE_CHANGE_FAILURE);
+    GstBus *bus = gst_element_get_bus(pipeline);
+    GstMessage *msg = gst_bus_timed_pop_filtered(
+        bus, 60 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+    ASSERT_NE(msg, nullptr) << "timeout";
+    if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR) {
+        GError *err = nullptr;
+        gchar *debug = nullptr;
+        gst_message_parse_error(msg, &err, &debug);
+        ADD_FAILURE() << err->message << " / " << (debug ? debug : "");
+        g_error_free(err);
+        g_free(debug);
+    }
+    gst_message_unref(msg);
+    gst_object_unref(bus);
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+}
+
+// Encodes `frames` of `gen` as MJPEG in AVI, through appsrc ! videoconvert ! jpegenc.
+void encodeSequence(const cht::synth::SequenceGenerator &gen, int frames, const std::string &file)
+{
+    // 4:2:0 JPEG, as cameras and most MJPEG files have it.
+    const std::string launch = "appsrc name=src format=time ! videoconvert ! "
+                               "video/x-raw,format=I420 ! jpegenc quality=92 "
+                               "! avimux ! filesink location="
+        + file;
+    GError *error = nullptr;
+    GstElement *pipeline = gst_parse_launch(launch.c_str(), &error);
+    ASSERT_EQ(error, nullptr) << error->message;
+    GstElement *src = gst_bin_get_by_name(GST_BIN(pipeline), "src");
+    GstCaps *caps = gst_caps_from_string(
+        capsString(cht::PixelFormat::RGB, gen.spec().width, gen.spec().height).c_str());
+    gst_app_src_set_caps(GST_APP_SRC(src), caps);
+    gst_caps_unref(caps);
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    for (int n = 0; n < frames; ++n)
+        ASSERT_EQ(
+            gst_app_src_push_buffer(GST_APP_SRC(src), frameBuffer(gen, n, cht::PixelFormat::RGB)),
+            GST_FLOW_OK);
+    gst_app_src_end_of_stream(GST_APP_SRC(src));
+    gst_object_unref(src);
+    runToEos(pipeline);
+    gst_object_unref(pipeline);
+}
+
+struct PipelineCase {
+    const char *format;
+    int targets;
+};
+
+class FilePipelines : public testing::TestWithParam<PipelineCase>
+{
+};
+
+} // namespace
+
+TEST_P(FilePipelines, EveryFrameMatchesGroundTruth)
+{
+    const PipelineCase c = GetParam();
+    constexpr int kFrames = 50;
+    cht::synth::SequenceSpec spec = cht::synth::defaultScene(360, 288, kFrames, c.targets, 8);
+    cht::synth::SequenceGenerator gen(spec);
+    const std::string file = tempPath(std::string(c.format) + std::to_string(c.targets) + ".avi");
+    encodeSequence(gen, kFrames, file);
+
+    std::vector<Box> starts;
+    for (int t = 0; t < c.targets; ++t)
+        starts.push_back(gen.truth(t, 0));
+    const std::string launch = "filesrc location=" + file
+        + " ! decodebin ! videoconvert ! video/x-raw,format=" + c.format
+        + " ! colorhisttrack search-radius=20 roi=\"" + cht::formatBoxList(starts)
+        + "\" ! appsink name=sink sync=false max-buffers=0";
+    GError *error = nullptr;
+    GstElement *pipeline = gst_parse_launch(launch.c_str(), &error);
+    ASSERT_EQ(error, nullptr) << error->message;
+    GstElement *sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    int n = 0;
+    std::vector<double> overlapSum(static_cast<std::size_t>(c.targets), 0.0);
+    while (GstSample *sample = gst_app_sink_pull_sample(GST_APP_SINK(sink))) {
+        const auto rois = roisOf(gst_sample_get_buffer(sample));
+        EXPECT_EQ(rois.size(), static_cast<std::size_t>(c.targets)) << "frame " << n;
+        for (int t = 0; t < c.targets; ++t) {
+            const Roi *r = findRoi(rois, t + 1);
+            if (!r) {
+                ADD_FAILURE() << "target " << t + 1 << " missing in frame " << n;
+                continue;
+            }
+            const double iou = cht::overlap(r->box, gen.truth(t, n));
+            EXPECT_GT(iou, 0.3) << c.format << " target " << t + 1 << " frame " << n;
+            overlapSum[static_cast<std::size_t>(t)] += iou;
+        }
+        gst_sample_unref(sample);
+        ++n;
+    }
+    EXPECT_EQ(n, kFrames);
+    for (int t = 0; t < c.targets; ++t)
+        EXPECT_GT(overlapSum[static_cast<std::size_t>(t)] / kFrames, 0.6)
+            << c.format << " target " << t + 1;
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(sink);
+    gst_object_unref(pipeline);
+    std::filesystem::remove(file);
+}
+
+INSTANTIATE_TEST_SUITE_P(Decoded, FilePipelines,
+    testing::Values(PipelineCase{"RGB", 1}, PipelineCase{"I420", 1}, PipelineCase{"NV12", 1},
+        PipelineCase{"GRAY8", 1}, PipelineCase{"RGB", 3}, PipelineCase{"I420", 3},
+        PipelineCase{"NV12", 3}, PipelineCase{"GRAY8", 3}),
+    [](const testing::TestParamInfo<PipelineCase> &info) {
+        return std::string(info.param.format) + "_" + std::to_string(info.param.targets)
+            + "targets";
+    });
+
+TEST(Pipelines, DecoderOutputNeedsNoConverter)
+{
+    // jpegdec hands I420 to the tracker directly: no videoconvert in between.
+    cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 20, 1, 3));
+    const std::string file = tempPath("direct.avi");
+    encodeSequence(gen, 20, file);
+    const std::string launch = "filesrc location=" + file + " ! decodebin ! colorhisttrack roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\" ! appsink name=sink sync=false";
+    GstElement *pipeline = gst_parse_launch(launch.c_str(), nullptr);
+    GstElement *sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    int n = 0;
+    while (GstSample *sample = gst_app_sink_pull_sample(GST_APP_SINK(sink))) {
+        const GstStructure *s = gst_caps_get_structure(gst_sample_get_caps(sample), 0);
+        EXPECT_STREQ(gst_structure_get_string(s, "format"), "I420");
+        EXPECT_EQ(roisOf(gst_sample_get_buffer(sample)).size(), 1u);
+        gst_sample_unref(sample);
+        ++n;
+    }
+    EXPECT_EQ(n, 20);
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(sink);
+    gst_object_unref(pipeline);
+    std::filesystem::remove(file);
+}
+
+TEST(Pipelines, SeekFlushesAndTrackingGoesOn)
+{
+    cht::synth::SequenceSpec spec = cht::synth::defaultScene(320, 240, 60, 1, 3);
+    spec.targets[0].vx = 1.0;
+    spec.targets[0].vy = 0.5;
+    cht::synth::SequenceGenerator gen(spec);
+    const std::string file = tempPath("seek.avi");
+    encodeSequence(gen, 60, file);
+    const std::string launch = "filesrc location=" + file
+        + " ! decodebin ! colorhisttrack search-radius=24 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\" ! appsink name=sink sync=false";
+    GstElement *pipeline = gst_parse_launch(launch.c_str(), nullptr);
+    GstElement *sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
+    gst_element_set_state(pipeline, GST_STATE_PAUSED);
+    gst_element_get_state(pipeline, nullptr, nullptr, 10 * GST_SECOND);
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    for (int n = 0; n < 10; ++n)
+        gst_sample_unref(gst_app_sink_pull_sample(GST_APP_SINK(sink)));
+    // A flushing seek 0.2 s (5 frames) ahead of where the tracker is.
+    ASSERT_TRUE(gst_element_seek_simple(pipeline, GST_FORMAT_TIME,
+        static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_ACCURATE),
+        gst_util_uint64_scale(15, GST_SECOND, 25)));
+    int after = 0;
+    while (GstSample *sample = gst_app_sink_pull_sample(GST_APP_SINK(sink))) {
+        GstBuffer *buf = gst_sample_get_buffer(sample);
+        const int frame
+            = static_cast<int>(gst_util_uint64_scale_round(GST_BUFFER_PTS(buf), 25, GST_SECOND));
+        const auto rois = roisOf(buf);
+        if (frame >= 15) {
+            ++after;
+            ASSERT_EQ(rois.size(), 1u) << "frame " << frame;
+            EXPECT_EQ(rois[0].id, 1); // same target, same id after the flush
+            EXPECT_GT(cht::overlap(rois[0].box, gen.truth(0, frame)), 0.5) << "frame " << frame;
+        }
+        gst_sample_unref(sample);
+    }
+    EXPECT_GE(after, 40);
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(sink);
+    gst_object_unref(pipeline);
+    std::filesystem::remove(file);
+}
+
+int main(int argc, char **argv)
+{
+    testing::InitGoogleTest(&argc, argv);
+    testing::AddGlobalTestEnvironment(new GstEnvironment);
+    return RUN_ALL_TESTS();
+}

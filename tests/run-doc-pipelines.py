@@ -1,0 +1,148 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Runs every gst-launch-1.0 line of README.md, docs/*.md and the elements' doc blocks, with the
+# substitutions listed in docs/cookbook.md: a camera becomes videotestsrc, a window fakesink, a
+# serial port a real pseudo-terminal, an RTSP camera a real gst-rtsp-server on loopback.
+import os
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import gi
+
+gi.require_version("Gst", "1.0")
+gi.require_version("GstRtspServer", "1.0")
+from gi.repository import GLib, Gst, GstRtspServer  # noqa: E402
+
+SOURCE_ROOT, BUILD_ROOT = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+CHTGEN = os.path.join(BUILD_ROOT, "examples", "chtgen")
+
+
+def launch_lines():
+    """Yields (origin, line) for every gst-launch-1.0 line in the docs and doc blocks."""
+    docs = [os.path.join(SOURCE_ROOT, "README.md")]
+    docs += sorted(os.path.join(SOURCE_ROOT, "docs", f)
+                   for f in os.listdir(os.path.join(SOURCE_ROOT, "docs")) if f.endswith(".md"))
+    for path in docs:
+        text = open(path, encoding="utf-8").read()
+        for block in re.findall(r"```(?:sh|bash|shell)\n(.*?)```", text, re.S):
+            for line in block.replace("\\\n", " ").splitlines():
+                line = line.strip()
+                if line.startswith("gst-launch-1.0"):
+                    yield os.path.relpath(path, SOURCE_ROOT), line
+    gst_dir = os.path.join(SOURCE_ROOT, "gst")
+    for name in sorted(os.listdir(gst_dir)):
+        if name.endswith(".cpp"):
+            text = open(os.path.join(gst_dir, name), encoding="utf-8").read()
+            for block in re.findall(r"\|\[\n(.*?)\]\|", text, re.S):
+                # The formatter wraps long comment lines at spaces: join them again.
+                line = " ".join(part.strip(" *") for part in block.splitlines()).strip()
+                if line.startswith("gst-launch-1.0"):
+                    yield "gst/" + name, line
+
+
+def make_clip(workdir):
+    raw = os.path.join(workdir, "clip.rgb")
+    subprocess.run([CHTGEN, "--width", "360", "--height", "288", "--frames", "100",
+                    "--targets", "3", "--seed", "8", "--raw", raw], check=True)
+    subprocess.run(["gst-launch-1.0", "-q", "filesrc", "location=" + raw, "!", "rawvideoparse",
+                    "width=360", "height=288", "format=rgb", "framerate=25/1", "!",
+                    "videoconvert", "!", "video/x-raw,format=I420", "!", "jpegenc", "!",
+                    "avimux", "!", "filesink", "location=" + os.path.join(workdir, "input.avi")],
+                   check=True)
+    os.unlink(raw)
+
+
+class RtspServer:
+    """A real RTSP server on loopback serving input.avi as MJPEG over RTP at /stream."""
+
+    def __init__(self, clip):
+        self.context = GLib.MainContext()
+        self.loop = GLib.MainLoop(self.context)
+        self.server = GstRtspServer.RTSPServer()
+        self.server.set_address("127.0.0.1")
+        self.server.set_service("0")
+        factory = GstRtspServer.RTSPMediaFactory()
+        factory.set_launch(f"( filesrc location={clip} ! avidemux ! jpegparse ! "
+                           "rtpjpegpay name=pay0 pt=26 )")
+        factory.set_shared(False)
+        self.server.get_mount_points().add_factory("/stream", factory)
+        self.server.attach(self.context)
+        self.port = self.server.get_bound_port()
+        self.thread = threading.Thread(target=self.loop.run, daemon=True)
+        self.thread.start()
+
+    def stop(self):
+        self.loop.quit()
+        self.thread.join(timeout=5)
+
+
+def run_line(origin, line, workdir, rtsp):
+    cmd = line
+    cmd = re.sub(r"\bv4l2src(\s+device=\S+)?", "videotestsrc pattern=ball is-live=true num-buffers=60", cmd)
+    cmd = cmd.replace("autovideosink", "fakesink")
+    cmd = cmd.replace("rtsp://127.0.0.1:8554/", f"rtsp://127.0.0.1:{rtsp.port}/")
+    master = None
+    if "/dev/ttyUSB0" in cmd:
+        master, slave = os.openpty()
+        cmd = cmd.replace("/dev/ttyUSB0", os.ttyname(slave))
+        os.set_blocking(master, False)
+    args = shlex.split(cmd)
+    if "-m" not in args[1:2]:
+        args.insert(1, "-m")
+    started = time.monotonic()
+    try:
+        proc = subprocess.run(args, cwd=workdir, capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return f"timed out: {line}"
+    out = proc.stdout + proc.stderr
+    if proc.returncode != 0 or "ERROR" in out:
+        return f"exit {proc.returncode}: {line}\n{out[-2000:]}"
+    if "colorhisttrack " in line and "colorhisttrack roi" in line and "targets=" not in out:
+        return f"no colorhisttrack message with targets: {line}"
+    if master is not None:
+        got = b""
+        try:
+            while True:
+                chunk = os.read(master, 4096)
+                if not chunk:
+                    break
+                got += chunk
+        except BlockingIOError:
+            pass
+        if len(got) < 50:
+            return f"only {len(got)} servo bytes arrived: {line}"
+    print(f"ok   {origin}: {line[:90]}... ({time.monotonic() - started:.1f} s)")
+    return None
+
+
+def main():
+    plugin_dir = os.path.join(BUILD_ROOT, "gst")
+    os.environ["GST_PLUGIN_PATH"] = plugin_dir + os.pathsep + os.environ.get("GST_PLUGIN_PATH", "")
+    Gst.init(None)
+    lines = list(launch_lines())
+    if not lines:
+        print("no gst-launch-1.0 lines found")
+        return 1
+    failures = []
+    with tempfile.TemporaryDirectory() as workdir:
+        make_clip(workdir)
+        rtsp = RtspServer(os.path.join(workdir, "input.avi"))
+        try:
+            for origin, line in lines:
+                problem = run_line(origin, line, workdir, rtsp)
+                if problem:
+                    print(f"FAIL {origin}: {problem}")
+                    failures.append(problem)
+        finally:
+            rtsp.stop()
+    print(f"{len(lines) - len(failures)} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
