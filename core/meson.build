@@ -2,9 +2,11 @@
 # The tracking core: plain C++17, no GStreamer and no GLib. Only thread_dep is linked.
 core_inc = include_directories('include')
 core_sources = files(
+  'src/adapt.cpp',
   'src/boxlist.cpp',
   'src/histogram.cpp',
   'src/multitracker.cpp',
+  'src/particle.cpp',
   'src/threadpool.cpp',
   'src/tiles.cpp',
   'src/image.cpp',

@@ -56,14 +56,19 @@ constexpr double kDefaultWMax = 20.0;
 constexpr double kDefaultGaussSigma = 1.0;
 constexpr guint kDefaultThreads = 0;
 constexpr const char *kDefaultLabel = "object";
-constexpr double kDefaultLostThreshold = 0.25;
-constexpr double kDefaultReacquireThreshold = 0.45;
+constexpr double kDefaultLostThreshold = 0.35;
+constexpr double kDefaultReacquireThreshold = 0.5;
 constexpr int kDefaultLostAfter = 3;
 constexpr guint kDefaultMaxLostFrames = 0;
 constexpr guint kDefaultParticles = 200;
-constexpr double kDefaultMotionNoise = 6.0;
+constexpr double kDefaultMotionNoise = 4.0;
 constexpr guint kDefaultSeed = 1;
 constexpr gboolean kDefaultAdaptSize = FALSE;
+constexpr double kDefaultAdaptThreshold = 1.0;
+constexpr int kDefaultAdaptMaxStep = 2;
+constexpr int kDefaultAdaptMinSize = 8;
+constexpr double kDefaultLearnThreshold = 0.6;
+constexpr double kDefaultParticleSharpness = 50.0;
 constexpr gboolean kDefaultFingerprintMeta = TRUE;
 // Smallest mouse drag, in pixels each way, that starts a target (smaller ones are clicks).
 constexpr double kMinDrag = 4.0;
@@ -90,6 +95,11 @@ enum {
     PROP_MOTION_NOISE,
     PROP_SEED,
     PROP_ADAPT_SIZE,
+    PROP_ADAPT_THRESHOLD,
+    PROP_ADAPT_MAX_STEP,
+    PROP_ADAPT_MIN_SIZE,
+    PROP_LEARN_THRESHOLD,
+    PROP_PARTICLE_SHARPNESS,
     PROP_FINGERPRINT_META,
     PROP_TARGET_COUNT,
 };
@@ -369,6 +379,21 @@ static void gst_color_hist_track_set_property(
     case PROP_ADAPT_SIZE:
         s.params.adapt.enabled = g_value_get_boolean(value);
         break;
+    case PROP_ADAPT_THRESHOLD:
+        s.params.adapt.weightThreshold = g_value_get_double(value);
+        break;
+    case PROP_ADAPT_MAX_STEP:
+        s.params.adapt.maxStep = g_value_get_int(value);
+        break;
+    case PROP_ADAPT_MIN_SIZE:
+        s.params.adapt.minSize = g_value_get_int(value);
+        break;
+    case PROP_LEARN_THRESHOLD:
+        s.params.learnThreshold = g_value_get_double(value);
+        break;
+    case PROP_PARTICLE_SHARPNESS:
+        s.params.particle.sharpness = g_value_get_double(value);
+        break;
     case PROP_FINGERPRINT_META:
         s.fingerprintMeta = g_value_get_boolean(value);
         break;
@@ -454,6 +479,21 @@ static void gst_color_hist_track_get_property(
         break;
     case PROP_ADAPT_SIZE:
         g_value_set_boolean(value, s.params.adapt.enabled);
+        break;
+    case PROP_ADAPT_THRESHOLD:
+        g_value_set_double(value, s.params.adapt.weightThreshold);
+        break;
+    case PROP_ADAPT_MAX_STEP:
+        g_value_set_int(value, s.params.adapt.maxStep);
+        break;
+    case PROP_ADAPT_MIN_SIZE:
+        g_value_set_int(value, s.params.adapt.minSize);
+        break;
+    case PROP_LEARN_THRESHOLD:
+        g_value_set_double(value, s.params.learnThreshold);
+        break;
+    case PROP_PARTICLE_SHARPNESS:
+        g_value_set_double(value, s.params.particle.sharpness);
         break;
     case PROP_FINGERPRINT_META:
         g_value_set_boolean(value, s.fingerprintMeta);
@@ -774,13 +814,8 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         } else {
             st.paramsRejected = false;
             st.tracker->setThreads(settings.threads);
-            const cht::TrackerParams &a = st.appliedParams, &b = settings.params;
-            if (cht::paramsNeedRelearn(a, b) || a.searchRadius != b.searchRadius
-                || a.method != b.method || a.lostThreshold != b.lostThreshold
-                || a.reacquireThreshold != b.reacquireThreshold
-                || a.lostAfterFrames != b.lostAfterFrames || a.particle.count != b.particle.count
-                || a.particle.motionNoise != b.particle.motionNoise
-                || a.particle.seed != b.particle.seed || a.adapt.enabled != b.adapt.enabled) {
+            if (!cht::sameParams(st.appliedParams, settings.params)) {
+                const cht::TrackerParams &b = settings.params;
                 st.tracker->setParams(b);
                 st.appliedParams = b;
             }
@@ -946,9 +981,9 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
             "", rw));
     g_object_class_install_property(gobject_class, PROP_LOST_THRESHOLD,
         g_param_spec_double("lost-threshold", "Lost threshold",
-            "Confidence (0..1) below which a frame does not teach the model; "
-            "lost-after such frames in a row and the target is lost. 0 = never "
-            "lost",
+            "Confidence (0..1) below which a frame counts towards losing the target; "
+            "lost-after such frames in a row and it is lost (model frozen, search "
+            "widening). 0 = never lost",
             0.0, 1.0, kDefaultLostThreshold, rw));
     g_object_class_install_property(gobject_class, PROP_REACQUIRE_THRESHOLD,
         g_param_spec_double("reacquire-threshold", "Reacquire threshold",

@@ -8,6 +8,7 @@ core_tests = {
   'tiles' : 'core/test_tiles.cpp',
   'boxlist' : 'core/test_boxlist.cpp',
   'multitracker' : 'core/test_multitracker.cpp',
+  'robust' : 'core/test_robust.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test-core-' + name, src, dependencies : [synth_dep, gtest_dep])

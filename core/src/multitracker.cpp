@@ -8,6 +8,15 @@
 namespace cht
 {
 
+TrackerParams MultiTracker::paramsFor(std::uint32_t id) const
+{
+    // Each target's particles draw from their own stream: the same seed and id give the same
+    // result whatever the other targets and the thread count.
+    TrackerParams p = params_;
+    p.particle.seed = params_.particle.seed ^ (id * 0x9E3779B1u);
+    return p;
+}
+
 MultiTracker::MultiTracker(const TrackerParams &params, unsigned threads)
     : params_(params)
     , pool_(std::make_unique<ThreadPool>(threads))
@@ -19,7 +28,7 @@ void MultiTracker::setParams(const TrackerParams &params)
     const bool relearn = paramsNeedRelearn(params_, params);
     params_ = params;
     for (auto &t : targets_) {
-        t->tracker.setParams(params_);
+        t->tracker.setParams(paramsFor(t->id));
         if (relearn && !t->needsInit) {
             t->pendingBox = t->tracker.box();
             t->needsInit = true;
@@ -37,7 +46,7 @@ void MultiTracker::setThreads(unsigned threads)
 
 Status MultiTracker::add(std::uint32_t id, const ImageView &image, const Box &box)
 {
-    auto target = std::make_unique<Target>(Target{id, Tracker(params_), {}, false, true});
+    auto target = std::make_unique<Target>(Target{id, Tracker(paramsFor(id)), {}, false, true});
     if (Status s = target->tracker.init(image, box); !s)
         return s;
     remove(id);

@@ -65,6 +65,13 @@ public:
 
     std::int64_t value() const { return merit_; }
 
+    // Empties the window (histogram and merit) without touching the pixels.
+    void clear()
+    {
+        std::fill(window_.begin(), window_.end(), 0u);
+        merit_ = 0;
+    }
+
     void addRow(int x, int y, int width)
     {
         const std::uint16_t *p = map_.ptr(x, y);
@@ -112,6 +119,64 @@ private:
 };
 
 } // namespace
+
+std::vector<std::int64_t> evaluateWindows(const IndexMap &map, int width, int height,
+    const std::vector<WindowPosition> &positions, const Histogram &target,
+    const std::vector<std::int64_t> &weights, WindowCost *cost)
+{
+    std::vector<std::int64_t> merits(positions.size(), 0);
+    if (positions.empty() || width <= 0 || height <= 0)
+        return merits;
+    SlidingMerit sliding(map, target, weights);
+    const long long area = static_cast<long long>(width) * height;
+    long long updates = 0;
+    int x = 0, y = 0;
+    bool placed = false;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const WindowPosition p = positions[i];
+        const long long slideCost = 2LL
+            * (std::abs(p.x - x) * static_cast<long long>(height)
+                + std::abs(p.y - y) * static_cast<long long>(width));
+        if (!placed || slideCost >= area) {
+            sliding.clear();
+            for (int r = 0; r < height; ++r)
+                sliding.addRow(p.x, p.y + r, width);
+            updates += area;
+            placed = true;
+        } else {
+            // Horizontal steps then vertical steps, one line in and one out each.
+            while (x < p.x) {
+                sliding.removeColumn(x, y, height);
+                sliding.addColumn(x + width, y, height);
+                ++x;
+            }
+            while (x > p.x) {
+                sliding.removeColumn(x + width - 1, y, height);
+                sliding.addColumn(x - 1, y, height);
+                --x;
+            }
+            while (y < p.y) {
+                sliding.removeRow(x, y, width);
+                sliding.addRow(x, y + height, width);
+                ++y;
+            }
+            while (y > p.y) {
+                sliding.removeRow(x, y + height - 1, width);
+                sliding.addRow(x, y - 1, width);
+                --y;
+            }
+            updates += slideCost;
+        }
+        x = p.x;
+        y = p.y;
+        merits[i] = sliding.value();
+    }
+    if (cost) {
+        cost->pixelUpdates += updates;
+        cost->rebuildUpdates += area * static_cast<long long>(positions.size());
+    }
+    return merits;
+}
 
 SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, const Box &bounds,
     const Histogram &target, const std::vector<std::int64_t> &weights)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "colorhisttrack/adapt.h"
+#include "colorhisttrack/particle.h"
 #include "colorhisttrack/search.h"
 
 namespace cht
@@ -28,6 +30,9 @@ Status validateParams(const TrackerParams &params, PixelFormat format)
         return {StatusCode::InvalidArgument,
             "reacquire threshold " + std::to_string(params.reacquireThreshold)
                 + " is outside 0..1"};
+    if (!(params.learnThreshold >= 0.0 && params.learnThreshold <= 1.0))
+        return {StatusCode::InvalidArgument,
+            "learn threshold " + std::to_string(params.learnThreshold) + " is outside 0..1"};
     if (params.lostAfterFrames < 1)
         return {StatusCode::InvalidArgument,
             "lost-after frames " + std::to_string(params.lostAfterFrames) + " is below 1"};
@@ -50,10 +55,37 @@ bool paramsNeedRelearn(const TrackerParams &a, const TrackerParams &b)
         || a.weights.gaussSigma != b.weights.gaussSigma;
 }
 
+bool sameParams(const TrackerParams &a, const TrackerParams &b)
+{
+    const ParticleParams &pa = a.particle, &pb = b.particle;
+    const AdaptParams &aa = a.adapt, &ab = b.adapt;
+    return !paramsNeedRelearn(a, b) && a.searchRadius == b.searchRadius && a.method == b.method
+        && a.learnThreshold == b.learnThreshold && a.lostThreshold == b.lostThreshold
+        && a.lostAfterFrames == b.lostAfterFrames && a.reacquireThreshold == b.reacquireThreshold
+        && pa.count == pb.count && pa.motionNoise == pb.motionNoise
+        && pa.velocityNoise == pb.velocityNoise && pa.sharpness == pb.sharpness
+        && pa.seed == pb.seed && aa.enabled == ab.enabled
+        && aa.weightThreshold == ab.weightThreshold && aa.maxStep == ab.maxStep
+        && aa.minSize == ab.minSize;
+}
+
 Tracker::Tracker(const TrackerParams &params)
     : params_(params)
 {
 }
+
+void Tracker::setParams(const TrackerParams &params)
+{
+    const ParticleParams &a = params_.particle, &b = params.particle;
+    if (a.count != b.count || a.motionNoise != b.motionNoise || a.velocityNoise != b.velocityNoise
+        || a.seed != b.seed || params.method != params_.method)
+        particles_.reset();
+    params_ = params;
+}
+
+Tracker::~Tracker() = default;
+Tracker::Tracker(Tracker &&) noexcept = default;
+Tracker &Tracker::operator=(Tracker &&) noexcept = default;
 
 Status Tracker::init(const ImageView &image, const Box &box)
 {
@@ -80,6 +112,7 @@ Status Tracker::init(const ImageView &image, const Box &box)
     state_ = TargetState::Tracking;
     lowFrames_ = 0;
     lostFrames_ = 0;
+    particles_.reset(); // created at the first particle step
     learn(image);
     initialized_ = true;
     return Status::ok();
@@ -106,8 +139,24 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             m = std::max(1, m * 2);
     m = std::min(m, whole);
     quantizer_->quantize(image, expand(box_, m), &scratch_);
-    const SearchResult found
-        = exhaustiveSearch(scratch_, box_, m, image.bounds(), model_.target, model_.weightsFixed);
+    SearchResult found;
+    if (params_.method == SearchMethod::Particle && state_ == TargetState::Tracking) {
+        if (!particles_) {
+            // Started now, or the method or its parameters changed while tracking.
+            particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
+            particles_->reset(box_);
+        }
+        const ParticleFilter::Step step = particles_->step(
+            scratch_, box_, m, image.bounds(), model_.target, model_.weightsFixed, &particleCost_);
+        found.box = step.box;
+        found.dx = step.box.x - box_.x;
+        found.dy = step.box.y - box_.y;
+        found.merit = step.merit;
+    } else {
+        // While lost, both methods re-acquire by the widening exhaustive search.
+        found = exhaustiveSearch(
+            scratch_, box_, m, image.bounds(), model_.target, model_.weightsFixed);
+    }
 
     TrackResult out;
     out.radius = m;
@@ -123,6 +172,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             lostFrames_ = 0;
             lowFrames_ = 0;
             box_ = found.box;
+            if (particles_)
+                particles_->reset(box_);
             learn(image);
         } else {
             ++lostFrames_; // the model stays frozen, the box where it was last seen
@@ -130,7 +181,6 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     } else {
         box_ = found.box;
         if (lossEnabled && out.confidence < params_.lostThreshold) {
-            // Too unlike the model to learn from.
             if (++lowFrames_ >= params_.lostAfterFrames) {
                 state_ = TargetState::Lost;
                 out.event = TargetEvent::Lost;
@@ -138,7 +188,18 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             }
         } else {
             lowFrames_ = 0;
-            learn(image);
+            if (out.confidence >= params_.learnThreshold) {
+                if (params_.adapt.enabled) {
+                    // Section 5: the borders follow the significant colours of the new frame,
+                    // judged by the weights learned on the last one.
+                    quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
+                    box_ = adaptBorders(
+                        scratch_, box_, *model_.weights, params_.adapt, image.bounds());
+                }
+                learn(image);
+            }
+            // else: a poor match (partly hidden, leaving the frame) teaches the model nothing,
+            // so that the model does not drift onto the background.
         }
     }
     out.box = box_;

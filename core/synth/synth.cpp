@@ -144,8 +144,8 @@ Box SequenceGenerator::geometry(int target, int frame) const
     const double cx = t.x0 + t.width / 2.0 + t.vx * frame + t.wobbleX * std::sin(wobble);
     const double cy
         = t.y0 + t.height / 2.0 + t.vy * frame + t.wobbleY * std::cos(wobble) - t.wobbleY;
-    const double x = reflect(cx - w / 2.0, spec_.width - w);
-    const double y = reflect(cy - h / 2.0, spec_.height - h);
+    const double x = t.bounce ? reflect(cx - w / 2.0, spec_.width - w) : cx - w / 2.0;
+    const double y = t.bounce ? reflect(cy - h / 2.0, spec_.height - h) : cy - h / 2.0;
     return Box{static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)), w, h};
 }
 
@@ -154,7 +154,8 @@ Box SequenceGenerator::truth(int target, int frame) const
     const TargetSpec &t = spec_.targets[static_cast<std::size_t>(target)];
     if (frame >= t.occludedFrom && frame < t.occludedTo)
         return Box{};
-    return geometry(target, frame);
+    const Box inside = intersect(geometry(target, frame), Box{0, 0, spec_.width, spec_.height});
+    return inside.empty() ? Box{} : inside;
 }
 
 void SequenceGenerator::render(int frame, std::vector<std::uint8_t> &rgb) const
@@ -163,8 +164,11 @@ void SequenceGenerator::render(int frame, std::vector<std::uint8_t> &rgb) const
     rgb = background_;
     for (std::size_t i = 0; i < spec_.targets.size(); ++i) {
         const TargetSpec &t = spec_.targets[i];
-        const Box box = truth(static_cast<int>(i), frame);
-        if (box.empty() || t.colors.empty())
+        // Drawn from the unclipped geometry so that a target leaving the frame keeps its look.
+        if (truth(static_cast<int>(i), frame).empty())
+            continue;
+        const Box box = geometry(static_cast<int>(i), frame);
+        if (t.colors.empty())
             continue;
         const int bands = static_cast<int>(t.colors.size());
         for (int y = std::max(0, box.y); y < std::min(h, box.y + box.height); ++y) {

@@ -32,6 +32,9 @@ struct TargetSpec {
     double growthY = 0.0;
     // Horizontal bands of colour from top to bottom.
     std::vector<Rgb8> colors = {{210, 40, 40}, {245, 205, 40}, {40, 70, 210}};
+    // true: the target bounces off the frame's edges; false: it may leave the frame (its
+    // ground truth is then the part inside, or empty).
+    bool bounce = true;
     // Frames [occludedFrom, occludedTo) the target is hidden (not drawn).
     int occludedFrom = -1;
     int occludedTo = -1;

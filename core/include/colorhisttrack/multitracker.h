@@ -66,6 +66,8 @@ private:
         bool fresh = false; // started this frame: reported as it is, not searched again
     };
 
+    TrackerParams paramsFor(std::uint32_t id) const;
+
     TrackerParams params_;
     std::unique_ptr<ThreadPool> pool_;
     std::vector<std::unique_ptr<Target>> targets_; // sorted by id

@@ -44,4 +44,20 @@ struct SearchResult {
 SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, const Box &bounds,
     const Histogram &target, const std::vector<std::int64_t> &weights);
 
+// The merit of windows of one size at many positions (the particle filter's measurements).
+// One window travels from position to position in the given order; each move either slides
+// it (|dx| h + |dy| w pixel updates, one line in and one out at a time) or rebuilds its
+// histogram (w h updates), whichever touches fewer pixels. Every window must lie inside
+// map.region(). The result equals meritFixed of each window's histogram exactly.
+struct WindowPosition {
+    int x, y; // top-left corner in image coordinates
+};
+struct WindowCost {
+    long long pixelUpdates = 0; // what the travelling window did
+    long long rebuildUpdates = 0; // what rebuilding every window from nothing would do
+};
+std::vector<std::int64_t> evaluateWindows(const IndexMap &map, int width, int height,
+    const std::vector<WindowPosition> &positions, const Histogram &target,
+    const std::vector<std::int64_t> &weights, WindowCost *cost = nullptr);
+
 } // namespace cht

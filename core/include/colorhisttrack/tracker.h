@@ -9,6 +9,7 @@
 #include "colorhisttrack/histogram.h"
 #include "colorhisttrack/image.h"
 #include "colorhisttrack/quantize.h"
+#include "colorhisttrack/search.h"
 #include "colorhisttrack/types.h"
 #include "colorhisttrack/weights.h"
 
@@ -22,8 +23,13 @@ enum class SearchMethod {
 
 struct ParticleParams {
     int count = 200; // particles per frame
-    double motionNoise = 6.0; // standard deviation of the position noise, pixels per frame
+    double motionNoise = 4.0; // standard deviation of the position noise, pixels per frame
     double velocityNoise = 1.0; // standard deviation of the velocity noise, pixels per frame
+    // Exponent applied to each particle's merit, relative to the best, before normalising:
+    // 1 is the paper's plain normalisation; larger values sharpen the density so that the
+    // expectation is not pulled towards the particle cloud's centre by half-overlapping
+    // windows (docs/algorithm.md, section 6).
+    double sharpness = 50.0;
     std::uint32_t seed = 1; // the filter's random stream; same seed, same result
 };
 
@@ -45,13 +51,16 @@ struct TrackerParams {
     ParticleParams particle;
     AdaptParams adapt;
 
-    // Losing and regaining (not in the paper). A frame whose confidence is below lostThreshold
-    // teaches the model nothing; after lostAfterFrames such frames in a row the target is lost:
-    // its model stays frozen and the search radius doubles each frame (up to the whole frame)
-    // until a window reaches reacquireThreshold. lostThreshold = 0 turns this off.
-    double lostThreshold = 0.25;
+    // Learning gate (not in the paper, which relearns every frame): the model is learned
+    // again only from frames whose confidence reaches learnThreshold; 0 = every frame.
+    double learnThreshold = 0.6;
+    // Losing and regaining (not in the paper). After lostAfterFrames frames in a row below
+    // lostThreshold the target is lost: its model stays frozen and the search radius doubles
+    // each frame (up to the whole frame) until a window reaches reacquireThreshold.
+    // lostThreshold = 0 turns this off.
+    double lostThreshold = 0.35;
     int lostAfterFrames = 3;
-    double reacquireThreshold = 0.45;
+    double reacquireThreshold = 0.5;
 
     int effectiveBorder() const { return backgroundBorder < 0 ? searchRadius : backgroundBorder; }
 };
@@ -97,16 +106,23 @@ struct TrackResult {
 // True when going from `a` to `b` requires the model to be learned again (k, colour space,
 // ring width or weight parameters differ); false when only search or loss settings differ.
 bool paramsNeedRelearn(const TrackerParams &a, const TrackerParams &b);
+// Every field equal.
+bool sameParams(const TrackerParams &a, const TrackerParams &b);
+
+class ParticleFilter;
 
 class Tracker
 {
 public:
     explicit Tracker(const TrackerParams &params = {});
+    ~Tracker();
+    Tracker(Tracker &&) noexcept;
+    Tracker &operator=(Tracker &&) noexcept;
 
     const TrackerParams &params() const { return params_; }
     // Changes parameters that need no relearning (see paramsNeedRelearn); others take effect
     // at the next init().
-    void setParams(const TrackerParams &params) { params_ = params; }
+    void setParams(const TrackerParams &params);
 
     // Learns the model from `box` in `image`. A box partly outside the image is clipped to it;
     // one wholly outside, or empty, is refused.
@@ -118,6 +134,9 @@ public:
     bool initialized() const { return initialized_; }
     const Box &box() const { return box_; }
     TargetState state() const { return state_; }
+    // Pixel updates the particle filter's measurements made, and what rebuilding every
+    // particle's histogram would have made (method = Particle).
+    const WindowCost &particleCost() const { return particleCost_; }
     int lostFrames() const { return lostFrames_; }
     const ColorModel &model() const { return model_; }
 
@@ -136,6 +155,8 @@ private:
     TargetState state_ = TargetState::Tracking;
     int lowFrames_ = 0;
     int lostFrames_ = 0;
+    std::unique_ptr<ParticleFilter> particles_;
+    WindowCost particleCost_;
 };
 
 } // namespace cht

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Shape and size adaptation of the box from the significant colours around its borders.
+#include "colorhisttrack/adapt.h"
+
+#include <algorithm>
+
+namespace cht
+{
+
+namespace
+{
+
+// Significant pixels in the column x (rows y0..y1-1) or the row y (columns x0..x1-1).
+int columnCount(const IndexMap &map, const std::vector<char> &significant, int x, int y0, int y1)
+{
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+        n += significant[map.at(x, y)];
+    return n;
+}
+
+int rowCount(const IndexMap &map, const std::vector<char> &significant, int y, int x0, int x1)
+{
+    int n = 0;
+    for (int x = x0; x < x1; ++x)
+        n += significant[map.at(x, y)];
+    return n;
+}
+
+// How far one border moves: positive = outwards. `outside(k)` and `inside(k)` give the
+// significant share of the k-th line outside (k = 1..) and inside (k = 0..) the border.
+template <typename Outside, typename Inside>
+int borderMove(Outside outside, Inside inside, int maxOut, int maxIn, double density)
+{
+    int out = 0;
+    while (out < maxOut && outside(out + 1) >= kGrowDensity * density)
+        ++out;
+    if (out > 0)
+        return out;
+    int in = 0;
+    while (in < maxIn && inside(in) < kShrinkDensity * density)
+        ++in;
+    return -in;
+}
+
+} // namespace
+
+Box adaptBorders(const IndexMap &map, const Box &box, const std::vector<double> &weights,
+    const AdaptParams &params, const Box &bounds)
+{
+    if (!params.enabled || box.empty())
+        return box;
+    std::vector<char> significant(weights.size());
+    for (std::size_t i = 0; i < weights.size(); ++i)
+        significant[i] = weights[i] >= params.weightThreshold ? 1 : 0;
+    const Box area = intersect(map.region(), bounds);
+    const Box inner = intersect(box, area);
+    if (inner.empty())
+        return box;
+
+    long long inside = 0;
+    for (int y = inner.y; y < inner.y + inner.height; ++y)
+        inside += rowCount(map, significant, y, inner.x, inner.x + inner.width);
+    if (inside == 0)
+        return box;
+    const double density = static_cast<double>(inside) / static_cast<double>(inner.area());
+
+    const int l = inner.x, r = inner.x + inner.width; // columns l..r-1
+    const int u = inner.y, d = inner.y + inner.height; // rows u..d-1
+    const int step = std::max(0, params.maxStep);
+    const int shrinkW = std::max(0, (inner.width - params.minSize) / 2);
+    const int shrinkH = std::max(0, (inner.height - params.minSize) / 2);
+    const double h = inner.height, w = inner.width;
+
+    const int left
+        = borderMove([&](int k) { return columnCount(map, significant, l - k, u, d) / h; },
+            [&](int k) { return columnCount(map, significant, l + k, u, d) / h; },
+            std::min(step, l - area.x), std::min(step, shrinkW), density);
+    const int right
+        = borderMove([&](int k) { return columnCount(map, significant, r - 1 + k, u, d) / h; },
+            [&](int k) { return columnCount(map, significant, r - 1 - k, u, d) / h; },
+            std::min(step, area.x + area.width - r), std::min(step, shrinkW), density);
+    const int top = borderMove([&](int k) { return rowCount(map, significant, u - k, l, r) / w; },
+        [&](int k) { return rowCount(map, significant, u + k, l, r) / w; },
+        std::min(step, u - area.y), std::min(step, shrinkH), density);
+    const int bottom
+        = borderMove([&](int k) { return rowCount(map, significant, d - 1 + k, l, r) / w; },
+            [&](int k) { return rowCount(map, significant, d - 1 - k, l, r) / w; },
+            std::min(step, area.y + area.height - d), std::min(step, shrinkH), density);
+
+    Box out{l - left, u - top, inner.width + left + right, inner.height + top + bottom};
+    if (out.width < params.minSize || out.height < params.minSize)
+        return box;
+    return out;
+}
+
+} // namespace cht

@@ -1,0 +1,317 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Robust tracking: the particle filter (exact measurements, determinism, where it is good and
+// where it is weak), shape and size adaptation, and losing and regaining a target.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "colorhisttrack/adapt.h"
+#include "colorhisttrack/particle.h"
+#include "colorhisttrack/tracker.h"
+#include "synth.h"
+
+using namespace cht;
+
+namespace
+{
+
+struct RunStats {
+    double meanIou = 0;
+    double minIou = 1;
+    std::vector<TrackResult> results;
+};
+
+RunStats track(const synth::SequenceSpec &spec, const TrackerParams &params)
+{
+    synth::SequenceGenerator gen(spec);
+    std::vector<std::uint8_t> rgb;
+    gen.render(0, rgb);
+    auto view = [&]() {
+        return ImageView::packed(
+            PixelFormat::RGB, rgb.data(), spec.width * 3, spec.width, spec.height);
+    };
+    Tracker tracker(params);
+    EXPECT_TRUE(tracker.init(view(), gen.truth(0, 0)));
+    RunStats stats;
+    for (int n = 1; n < spec.frames; ++n) {
+        gen.render(n, rgb);
+        TrackResult r;
+        EXPECT_TRUE(tracker.update(view(), &r));
+        stats.results.push_back(r);
+        const Box truth = gen.truth(0, n);
+        if (truth.empty())
+            continue;
+        const double iou = overlap(r.box, truth);
+        stats.meanIou += iou;
+        stats.minIou = std::min(stats.minIou, iou);
+    }
+    stats.meanIou /= spec.frames - 1;
+    return stats;
+}
+
+synth::SequenceSpec smoothScene(std::uint32_t seed)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 100, 1, seed);
+    s.targets[0].vx = 1.0;
+    s.targets[0].vy = 0.6;
+    s.targets[0].wobbleX = 2;
+    s.targets[0].wobbleY = 1;
+    return s;
+}
+
+synth::SequenceSpec erraticScene(std::uint32_t seed)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 100, 1, seed);
+    s.targets[0].vx = 7;
+    s.targets[0].vy = -5;
+    s.targets[0].wobbleX = 25;
+    s.targets[0].wobbleY = 20;
+    s.targets[0].wobblePeriod = 9;
+    return s;
+}
+
+synth::SequenceSpec growingScene(double growthX, double growthY)
+{
+    synth::SequenceSpec g = synth::defaultScene(640, 480, 120, 1, 5);
+    g.targets[0].width = 30;
+    g.targets[0].height = 45;
+    g.targets[0].x0 = 280;
+    g.targets[0].y0 = 200;
+    g.targets[0].vx = 0.3;
+    g.targets[0].vy = 0.2;
+    g.targets[0].growthX = growthX;
+    g.targets[0].growthY = growthY;
+    return g;
+}
+
+} // namespace
+
+TEST(Particles, MeasurementsEqualFreshHistograms)
+{
+    // The travelling window's merits equal eq. 15 on histograms built from nothing.
+    std::mt19937 rng(3);
+    std::vector<std::uint8_t> img(64 * 48 * 3);
+    for (auto &p : img)
+        p = static_cast<std::uint8_t>((rng() % 4) * 80);
+    const ImageView view = ImageView::packed(PixelFormat::RGB, img.data(), 64 * 3, 64, 48);
+    ColorQuantizer q(PixelFormat::RGB, 3, ColorSpace::RGB);
+    IndexMap map;
+    q.quantize(view, view.bounds(), &map);
+    Histogram target(q.binCount());
+    std::vector<std::int64_t> weights(q.binCount());
+    for (std::size_t i = 0; i < target.size(); ++i) {
+        target[i] = rng() % 6;
+        weights[i] = rng() % 1000;
+    }
+    std::vector<WindowPosition> positions;
+    for (int i = 0; i < 300; ++i)
+        positions.push_back(
+            {static_cast<int>(rng() % (64 - 9)), static_cast<int>(rng() % (48 - 7))});
+    std::sort(positions.begin(), positions.end(),
+        [](auto &a, auto &b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+    WindowCost cost;
+    const auto merits = evaluateWindows(map, 9, 7, positions, target, weights, &cost);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        Histogram h(q.binCount(), 0);
+        accumulateHistogram(map, Box{positions[i].x, positions[i].y, 9, 7}, h);
+        ASSERT_EQ(merits[i], meritFixed(weights, target, h)) << i;
+    }
+    EXPECT_LT(cost.pixelUpdates, cost.rebuildUpdates);
+}
+
+TEST(Particles, SameSeedSameResult)
+{
+    TrackerParams p;
+    p.searchRadius = 16;
+    p.method = SearchMethod::Particle;
+    p.particle.seed = 42;
+    const RunStats a = track(smoothScene(2), p);
+    const RunStats b = track(smoothScene(2), p);
+    ASSERT_EQ(a.results.size(), b.results.size());
+    for (std::size_t i = 0; i < a.results.size(); ++i)
+        ASSERT_EQ(a.results[i].box, b.results[i].box);
+    p.particle.seed = 43;
+    const RunStats c = track(smoothScene(2), p);
+    bool differs = false;
+    for (std::size_t i = 0; i < a.results.size(); ++i)
+        differs |= a.results[i].box != c.results[i].box;
+    EXPECT_TRUE(differs);
+}
+
+TEST(Particles, SmoothSlowMotionAsWellAsExhaustive)
+{
+    for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+        TrackerParams ex;
+        ex.searchRadius = 16;
+        TrackerParams pf = ex;
+        pf.method = SearchMethod::Particle;
+        const RunStats e = track(smoothScene(seed), ex);
+        const RunStats p = track(smoothScene(seed), pf);
+        EXPECT_GT(p.meanIou, 0.95) << seed;
+        EXPECT_GE(p.meanIou, e.meanIou - 0.03) << seed;
+    }
+}
+
+TEST(Particles, FastErraticMotionIsItsWeakness)
+{
+    // The paper (section 7): with fast, erratic motion the particle filter loses the object
+    // while the exhaustive search holds it. This test documents that, with the same radius.
+    double exhaustive = 0, particle = 0;
+    for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+        TrackerParams ex;
+        ex.searchRadius = 40;
+        TrackerParams pf = ex;
+        pf.method = SearchMethod::Particle;
+        exhaustive += track(erraticScene(seed), ex).meanIou / 4;
+        particle += track(erraticScene(seed), pf).meanIou / 4;
+    }
+    EXPECT_GT(exhaustive, 0.9);
+    EXPECT_LT(particle, 0.6);
+}
+
+TEST(Adapt, GrowsFourTimesAndShrinksBack)
+{
+    TrackerParams fixed;
+    fixed.searchRadius = 16;
+    TrackerParams adapt = fixed;
+    adapt.adapt.enabled = true;
+    const RunStats f = track(growingScene(3.0, 3.0), fixed);
+    const RunStats a = track(growingScene(3.0, 3.0), adapt);
+    EXPECT_GT(a.minIou, 0.5);
+    EXPECT_GT(a.meanIou, 0.6);
+    EXPECT_LT(f.minIou, 0.2);
+    EXPECT_LT(f.meanIou, 0.3);
+    // It did grow and come back.
+    int widest = 0;
+    for (const TrackResult &r : a.results)
+        widest = std::max(widest, r.box.width);
+    EXPECT_GT(widest, 90);
+    EXPECT_LT(a.results.back().box.width, 45);
+}
+
+TEST(Adapt, FollowsAnAspectChange)
+{
+    TrackerParams fixed;
+    fixed.searchRadius = 16;
+    TrackerParams adapt = fixed;
+    adapt.adapt.enabled = true;
+    const RunStats f = track(growingScene(1.5, -0.5), fixed);
+    const RunStats a = track(growingScene(1.5, -0.5), adapt);
+    EXPECT_GT(a.meanIou, 0.8);
+    EXPECT_GT(a.minIou, 0.5);
+    EXPECT_LT(f.meanIou, 0.5);
+}
+
+TEST(Adapt, LeavesAWellFittingBoxAlone)
+{
+    TrackerParams adapt;
+    adapt.searchRadius = 16;
+    adapt.adapt.enabled = true;
+    for (std::uint32_t seed : {1u, 2u, 3u})
+        EXPECT_GT(track(synth::defaultScene(360, 288, 80, 1, seed), adapt).meanIou, 0.9) << seed;
+}
+
+TEST(Adapt, HandComputedBorders)
+{
+    // 20x10 grey image: significant value 200 in columns 6..13 of rows 2..7, background 50
+    // elsewhere.
+    std::vector<std::uint8_t> img(20 * 10, 50);
+    for (int y = 2; y < 8; ++y)
+        for (int x = 6; x < 14; ++x)
+            img[static_cast<std::size_t>(y) * 20 + x] = 200;
+    const ImageView view = ImageView::packed(PixelFormat::GRAY8, img.data(), 20, 20, 10);
+    ColorQuantizer q(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+    IndexMap map;
+    q.quantize(view, view.bounds(), &map);
+    std::vector<double> w(256, 0.1);
+    w[200] = 20.0;
+    AdaptParams p;
+    p.enabled = true;
+    p.maxStep = 2;
+    p.minSize = 2;
+    // Box columns 8..11 inside the bright band: left and right move out by 2, rows stay.
+    EXPECT_EQ(adaptBorders(map, Box{8, 2, 4, 6}, w, p, view.bounds()), (Box{6, 2, 8, 6}));
+    // Box columns 3..16 with 3 dark columns each side: both move in by 2 (the step limit).
+    EXPECT_EQ(adaptBorders(map, Box{3, 2, 14, 6}, w, p, view.bounds()), (Box{5, 2, 10, 6}));
+    // No significant pixel: unchanged.
+    EXPECT_EQ(adaptBorders(map, Box{0, 0, 4, 4}, w, p, view.bounds()), (Box{0, 0, 4, 4}));
+}
+
+TEST(Lost, OccludedTwentyFramesThenBackElsewhere)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 90, 1, 5);
+    s.targets[0].vx = 2.5;
+    s.targets[0].vy = 1.0;
+    s.targets[0].occludedFrom = 30;
+    s.targets[0].occludedTo = 50;
+    TrackerParams p;
+    p.searchRadius = 12;
+    const RunStats r = track(s, p);
+    int lostAt = -1, backAt = -1;
+    for (std::size_t i = 0; i < r.results.size(); ++i) {
+        if (r.results[i].event == TargetEvent::Lost)
+            lostAt = static_cast<int>(i) + 1;
+        if (r.results[i].event == TargetEvent::Reacquired)
+            backAt = static_cast<int>(i) + 1;
+    }
+    EXPECT_GE(lostAt, 30);
+    EXPECT_LE(lostAt, 33);
+    EXPECT_GE(backAt, 50); // it reappears 50 px from where it vanished, beyond m = 12
+    EXPECT_LE(backAt, 54);
+    synth::SequenceGenerator gen(s);
+    for (int n = backAt; n < 90; ++n)
+        EXPECT_GT(overlap(r.results[static_cast<std::size_t>(n - 1)].box, gen.truth(0, n)), 0.5)
+            << n;
+}
+
+TEST(Lost, ModelIsFrozenWhileLost)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 40, 1, 5);
+    s.targets[0].occludedFrom = 10;
+    s.targets[0].occludedTo = 40;
+    synth::SequenceGenerator gen(s);
+    std::vector<std::uint8_t> rgb;
+    gen.render(0, rgb);
+    const ImageView view = ImageView::packed(PixelFormat::RGB, rgb.data(), 360 * 3, 360, 288);
+    Tracker t;
+    ASSERT_TRUE(t.init(view, gen.truth(0, 0)));
+    const void *frozen = nullptr;
+    for (int n = 1; n < 40; ++n) {
+        gen.render(n, rgb);
+        TrackResult r;
+        ASSERT_TRUE(t.update(view, &r));
+        if (t.state() == TargetState::Lost) {
+            if (!frozen)
+                frozen = t.model().weights.get();
+            EXPECT_EQ(t.model().weights.get(), frozen) << n; // nothing learned from the wrong place
+            if (r.event != TargetEvent::Lost) {
+                EXPECT_GT(r.radius, 50); // the search widens after the frame it was lost in
+            }
+        }
+    }
+    EXPECT_EQ(t.state(), TargetState::Lost);
+    EXPECT_NE(frozen, nullptr);
+}
+
+TEST(Lost, LeavingTheFrameIsLostNotBackground)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 70, 1, 6);
+    s.targets[0].x0 = 200;
+    s.targets[0].y0 = 120;
+    s.targets[0].vx = 6;
+    s.targets[0].vy = 0;
+    s.targets[0].bounce = false;
+    TrackerParams p;
+    p.searchRadius = 16;
+    const RunStats r = track(s, p);
+    synth::SequenceGenerator gen(s);
+    int gone = -1;
+    for (int n = 1; n < 70; ++n)
+        if (gone < 0 && gen.truth(0, n).empty())
+            gone = n;
+    ASSERT_GT(gone, 0);
+    ASSERT_LT(gone, 50);
+    // A few frames after it has left it is lost, and stays lost.
+    for (int n = gone + 4; n < 70; ++n)
+        EXPECT_EQ(r.results[static_cast<std::size_t>(n - 1)].state, TargetState::Lost) << n;
+}
