@@ -34,6 +34,8 @@ if build_gst
   subdir('gst')
 endif
 
+subdir('bench')
+
 chtgen = disabler()
 if not get_option('examples').disabled()
   subdir('examples')
@@ -48,5 +50,6 @@ summary({
   'OpenCV' : opencv_dep.found(),
   'Tests (GoogleTest)' : gtest_dep.found(),
   'Element tests (gstreamer-check)' : gstcheck_dep.found(),
+  'Benchmark (OpenCV tracking)' : has_tracking,
   'Plugin install dir' : get_option('prefix') / plugins_install_dir,
 }, section : 'colorhisttrack')

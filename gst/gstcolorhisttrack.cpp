@@ -959,7 +959,8 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
             gst_cht_color_space_get_type(), GST_CHT_COLOR_SPACE_RGB, rw));
     g_object_class_install_property(gobject_class, PROP_W_MAX,
         g_param_spec_double("w-max", "Largest weight w_max",
-            "Cap on the weight of one colour (the paper's w_max)", 0.001, 1e6, kDefaultWMax, rw));
+            "Cap on the weight of one colour (the paper's w_max)", 0.001, 30000.0, kDefaultWMax,
+            rw));
     g_object_class_install_property(gobject_class, PROP_GAUSS_SIGMA,
         g_param_spec_double("gauss-sigma", "Neighbourhood sigma",
             "Sigma of gauss(v) = exp(-v^2 / 2 sigma^2) weighting colour "

@@ -9,9 +9,10 @@ core_tests = {
   'boxlist' : 'core/test_boxlist.cpp',
   'multitracker' : 'core/test_multitracker.cpp',
   'robust' : 'core/test_robust.cpp',
+  'metrics' : 'core/test_metrics.cpp',
 }
 foreach name, src : core_tests
-  exe = executable('test-core-' + name, src, dependencies : [synth_dep, gtest_dep])
+  exe = executable('test-core-' + name, src, dependencies : [synth_dep, gtest_dep, metrics_dep])
   test('core-' + name, exe, suite : 'core', timeout : 300)
 endforeach
 
@@ -42,4 +43,11 @@ if build_gst and debian_python.found() and chtgen.found()
     args : [meson.project_source_root() / 'tools' / 'element-reference.py',
             meson.project_build_root(), '--check', meson.project_source_root() / 'docs' / 'elements.md'],
     env : docs_env, depends : gstcolorhisttrack, suite : 'docs')
+endif
+
+# A smoke run of the benchmark on a few generated frames (no timing is asserted anywhere).
+if chtbench.found()
+  test('bench-smoke', find_program('check-bench.sh'),
+    args : [chtbench.full_path(), meson.current_build_dir() / 'bench-smoke'],
+    depends : chtbench, suite : 'bench', timeout : 300)
 endif

@@ -50,25 +50,29 @@ namespace
 
 // The histogram H_X of the moving window and its merit, kept up to date pixel by pixel:
 // adding a pixel of colour i raises min(H_T(i), H_X(i)) by one exactly when H_X(i) < H_T(i)
-// before, removing lowers it exactly when H_X(i) <= H_T(i) before.
+// before, removing lowers it exactly when H_X(i) <= H_T(i) before. Each colour keeps
+// room = H_T(i) - H_X(i) next to its weight in one 8-byte slot, so the hot loop touches one
+// 32 KiB array for k = 4 (it fits the L1 cache) instead of three.
 class SlidingMerit
 {
 public:
     SlidingMerit(
         const IndexMap &map, const Histogram &target, const std::vector<std::int64_t> &weights)
         : map_(map)
-        , target_(target.data())
-        , weights_(weights.data())
-        , window_(target.size(), 0)
+        , target_(target)
+        , slots_(target.size())
     {
+        for (std::size_t i = 0; i < target.size(); ++i)
+            slots_[i]
+                = Slot{static_cast<std::int32_t>(target[i]), static_cast<std::int32_t>(weights[i])};
     }
-
     std::int64_t value() const { return merit_; }
 
     // Empties the window (histogram and merit) without touching the pixels.
     void clear()
     {
-        std::fill(window_.begin(), window_.end(), 0u);
+        for (std::size_t i = 0; i < slots_.size(); ++i)
+            slots_[i].room = static_cast<std::int32_t>(target_[i]);
         merit_ = 0;
     }
 
@@ -102,19 +106,23 @@ public:
 private:
     void add(std::uint16_t i)
     {
-        if (window_[i]++ < target_[i])
-            merit_ += weights_[i];
+        // Branch-free: whether room was left is data-dependent and mispredicts half the time.
+        Slot &s = slots_[i];
+        merit_ += s.room-- > 0 ? s.weight : 0;
     }
     void remove(std::uint16_t i)
     {
-        if (window_[i]-- <= target_[i])
-            merit_ -= weights_[i];
+        Slot &s = slots_[i];
+        merit_ -= ++s.room > 0 ? s.weight : 0;
     }
 
     const IndexMap &map_;
-    const std::uint32_t *target_;
-    const std::int64_t *weights_;
-    std::vector<std::uint32_t> window_;
+    struct Slot {
+        std::int32_t room; // H_T(i) - H_X(i)
+        std::int32_t weight; // w(i) in fixed point; w_max <= kMaxWMax keeps it in range
+    };
+    const Histogram &target_;
+    std::vector<Slot> slots_;
     std::int64_t merit_ = 0;
 };
 

@@ -20,9 +20,9 @@ Status validateParams(const TrackerParams &params, PixelFormat format)
     if (params.searchRadius < 0)
         return {StatusCode::InvalidArgument,
             "search radius m = " + std::to_string(params.searchRadius) + " is negative"};
-    if (!(params.weights.wMax > 0.0) || !std::isfinite(params.weights.wMax))
+    if (!(params.weights.wMax > 0.0) || !(params.weights.wMax <= kMaxWMax))
         return {StatusCode::InvalidArgument,
-            "w_max = " + std::to_string(params.weights.wMax) + " must be a positive number"};
+            "w_max = " + std::to_string(params.weights.wMax) + " must lie in (0, 30000]"};
     if (!(params.lostThreshold >= 0.0 && params.lostThreshold <= 1.0))
         return {StatusCode::InvalidArgument,
             "lost threshold " + std::to_string(params.lostThreshold) + " is outside 0..1"};

@@ -35,6 +35,8 @@ std::vector<double> computeWeights(const Histogram &target, const Histogram &bac
 // Weights in fixed point with kWeightFractionBits fractional bits. The search sums these as
 // integers, so the incremental and the brute-force figure of merit agree to the bit.
 constexpr int kWeightFractionBits = 16;
+// Largest w_max: its fixed-point value must fit 31 bits (the search keeps weights in 32 bits).
+constexpr double kMaxWMax = 30000.0;
 std::vector<std::int64_t> toFixedWeights(const std::vector<double> &weights);
 double fixedToDouble(std::int64_t value);
 

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// The benchmark's OTB metrics on hand-computed cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "metrics.h"
+
+using namespace chtbench;
+
+TEST(Metrics, IouAndCentreError)
+{
+    EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {0, 0, 10, 10}), 1.0);
+    EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0);
+    EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {20, 20, 5, 5}), 0.0);
+    RectF invalid{0, 0, 10, 10, false};
+    EXPECT_DOUBLE_EQ(iou(invalid, {0, 0, 10, 10}), 0.0);
+    EXPECT_DOUBLE_EQ(centreError({0, 0, 10, 10}, {3, 4, 10, 10}), 5.0);
+    EXPECT_TRUE(std::isinf(centreError(invalid, {0, 0, 1, 1})));
+}
+
+TEST(Metrics, KnownIouSeriesGivesKnownAuc)
+{
+    // Frame 0 is not scored. Frames 1..4 have IoU 1, 0.5, 0.25 and 0 (boxes built for it).
+    const std::vector<RectF> truth
+        = {{0, 0, 10, 10}, {0, 0, 10, 10}, {0, 0, 10, 10}, {0, 0, 10, 10}, {0, 0, 10, 10}};
+    const std::vector<RectF> boxes
+        = {{50, 50, 1, 1}, {0, 0, 10, 10}, {0, 0, 10, 5}, {0, 0, 5, 5}, {40, 40, 10, 10}};
+    const Scores s = score(truth, boxes);
+    EXPECT_EQ(s.frames, 4);
+    // success(t) = share of IoU > t: t=0 -> 3/4; t in [0.05, 0.2] -> 3/4; t in [0.25, 0.45] -> 2/4
+    // (0.25 is not > 0.25); t in [0.5, 0.95] -> 1/4; t = 1 -> 0.
+    EXPECT_DOUBLE_EQ(s.success[0], 0.75);
+    EXPECT_DOUBLE_EQ(s.success[4], 0.75);
+    EXPECT_DOUBLE_EQ(s.success[5], 0.5);
+    EXPECT_DOUBLE_EQ(s.success[10], 0.25);
+    EXPECT_DOUBLE_EQ(s.success[20], 0.0);
+    // AUC = (5 * 0.75 + 5 * 0.5 + 10 * 0.25 + 0) / 21.
+    EXPECT_NEAR(s.auc, (5 * 0.75 + 5 * 0.5 + 10 * 0.25) / 21.0, 1e-12);
+    // Centre errors: 0, 2.5, 3.54, 56.6 -> three within 20 px.
+    EXPECT_DOUBLE_EQ(s.precision20, 0.75);
+    EXPECT_NEAR(s.meanOverlap, (1 + 0.5 + 0.25 + 0) / 4, 1e-12);
+}
+
+TEST(Metrics, InvisibleFramesAreNotScoredAndAveragesArePerSequence)
+{
+    std::vector<RectF> truth = {{0, 0, 10, 10}, {0, 0, 10, 10, false}, {0, 0, 10, 10}};
+    std::vector<RectF> boxes = {{0, 0, 10, 10}, {90, 90, 1, 1}, {0, 0, 10, 10}};
+    const Scores a = score(truth, boxes);
+    EXPECT_EQ(a.frames, 1);
+    EXPECT_DOUBLE_EQ(a.auc, 20.0 / 21.0); // IoU 1 is > every threshold but 1
+    const Scores b = score({{0, 0, 1, 1}, {0, 0, 10, 10}}, {{0, 0, 1, 1}, {50, 50, 10, 10}});
+    EXPECT_DOUBLE_EQ(b.auc, 0.0);
+    EXPECT_NEAR(average({a, b}).auc, 10.0 / 21.0, 1e-12);
+}
+
+TEST(Metrics, GroundTruthFormats)
+{
+    std::string error;
+    auto boxes = parseGroundTruth("1,2,3,4\n5\t6\t7\t8\r\n9 10 11 12\nNaN,NaN,NaN,NaN\n\n", &error);
+    ASSERT_TRUE(boxes) << error;
+    ASSERT_EQ(boxes->size(), 4u);
+    EXPECT_DOUBLE_EQ((*boxes)[0].x, 0.0); // 1-based to 0-based
+    EXPECT_DOUBLE_EQ((*boxes)[1].w, 7.0);
+    EXPECT_DOUBLE_EQ((*boxes)[2].y, 9.0);
+    EXPECT_FALSE((*boxes)[3].valid);
+    EXPECT_FALSE(parseGroundTruth("1,2,3\n", &error));
+    EXPECT_NE(error.find("line 1"), std::string::npos);
+    EXPECT_FALSE(parseGroundTruth("1,2,x,4\n", &error));
+}
+
+TEST(Metrics, Spread)
+{
+    const Spread s = spread({5, 1, 3, 2, 4});
+    EXPECT_DOUBLE_EQ(s.median, 3.0);
+    EXPECT_DOUBLE_EQ(s.p10, 1.4);
+    EXPECT_DOUBLE_EQ(s.p90, 4.6);
+}
