@@ -4,3 +4,9 @@ opencv_codecs_dep = dependency('opencv4', required : get_option('examples'))
 if opencv_codecs_dep.found()
   chtgen = executable('chtgen', 'chtgen.cpp', dependencies : [synth_dep, opencv_codecs_dep])
 endif
+
+if build_gst
+  gstapp_example_dep = dependency('gstreamer-app-1.0', version : gst_req)
+  servo_latency = executable('servo-latency', 'servo-latency.cpp',
+    dependencies : [synth_dep, gst_dep, gstapp_example_dep, cpp.find_library('util')])
+endif

@@ -212,34 +212,6 @@ GType gst_cht_color_space_get_type(void)
 namespace
 {
 
-cht::ColorSpace toCore(GstChtColorSpace s)
-{
-    switch (s) {
-    case GST_CHT_COLOR_SPACE_HSV:
-        return cht::ColorSpace::HSV;
-    case GST_CHT_COLOR_SPACE_LAB:
-        return cht::ColorSpace::Lab;
-    case GST_CHT_COLOR_SPACE_YUV:
-        return cht::ColorSpace::YUV;
-    default:
-        return cht::ColorSpace::RGB;
-    }
-}
-
-GstChtColorSpace fromCore(cht::ColorSpace s)
-{
-    switch (s) {
-    case cht::ColorSpace::HSV:
-        return GST_CHT_COLOR_SPACE_HSV;
-    case cht::ColorSpace::Lab:
-        return GST_CHT_COLOR_SPACE_LAB;
-    case cht::ColorSpace::YUV:
-        return GST_CHT_COLOR_SPACE_YUV;
-    default:
-        return GST_CHT_COLOR_SPACE_RGB;
-    }
-}
-
 std::string boxString(const cht::Box &b)
 {
     return std::to_string(b.x) + "," + std::to_string(b.y) + "," + std::to_string(b.width) + ","
@@ -331,7 +303,8 @@ static void gst_color_hist_track_set_property(
         s.params.colorBits = g_value_get_int(value);
         break;
     case PROP_COLOR_SPACE:
-        s.params.colorSpace = toCore(static_cast<GstChtColorSpace>(g_value_get_enum(value)));
+        s.params.colorSpace
+            = chtgst::toCoreSpace(static_cast<GstChtColorSpace>(g_value_get_enum(value)));
         break;
     case PROP_W_MAX:
         s.params.weights.wMax = g_value_get_double(value);
@@ -436,7 +409,7 @@ static void gst_color_hist_track_get_property(
         g_value_set_int(value, s.params.colorBits);
         break;
     case PROP_COLOR_SPACE:
-        g_value_set_enum(value, fromCore(s.params.colorSpace));
+        g_value_set_enum(value, chtgst::toGstSpace(s.params.colorSpace));
         break;
     case PROP_W_MAX:
         g_value_set_double(value, s.params.weights.wMax);
@@ -875,7 +848,7 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
                     fp->search_radius = st.appliedParams.searchRadius;
                     fp->color_bits = static_cast<guint>(t->model().colorBits);
                     fp->channels = static_cast<guint>(t->model().channels);
-                    fp->color_space = fromCore(t->model().colorSpace);
+                    fp->color_space = chtgst::toGstSpace(t->model().colorSpace);
                     fp->w_max = st.appliedParams.weights.wMax;
                     fp->confidence = r.confidence;
                 }
@@ -1053,12 +1026,7 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
         "Filter/Analyzer/Video",
         "Tracks many objects by their colour fingerprint and attaches ROI meta",
         "colorhisttrack developers");
-    GstCaps *caps = gst_caps_from_string(GST_VIDEO_CAPS_MAKE(CHT_VIDEO_FORMATS));
-    gst_element_class_add_pad_template(
-        element_class, gst_pad_template_new("sink", GST_PAD_SINK, GST_PAD_ALWAYS, caps));
-    gst_element_class_add_pad_template(
-        element_class, gst_pad_template_new("src", GST_PAD_SRC, GST_PAD_ALWAYS, caps));
-    gst_caps_unref(caps);
+    chtgst::addVideoPadTemplates(element_class);
 
     trans_class->start = GST_DEBUG_FUNCPTR(gst_color_hist_track_start);
     trans_class->stop = GST_DEBUG_FUNCPTR(gst_color_hist_track_stop);

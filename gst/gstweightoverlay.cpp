@@ -293,20 +293,6 @@ private:
     std::vector<cv::Mat> planes_;
 };
 
-cht::ColorSpace coreSpace(GstChtColorSpace s)
-{
-    switch (s) {
-    case GST_CHT_COLOR_SPACE_HSV:
-        return cht::ColorSpace::HSV;
-    case GST_CHT_COLOR_SPACE_LAB:
-        return cht::ColorSpace::Lab;
-    case GST_CHT_COLOR_SPACE_YUV:
-        return cht::ColorSpace::YUV;
-    default:
-        return cht::ColorSpace::RGB;
-    }
-}
-
 // Grey value of weight w: linear against w_max, or logarithmic (see the weight-scale property).
 std::uint8_t greyOf(double w, double wMax, GstWeightOverlayScale scale)
 {
@@ -323,9 +309,9 @@ void drawWeights(Canvas &canvas, const GstVideoFrame *frame, const GstChtFingerp
     const cht::ImageView view = chtgst::viewOf(*frame);
     const int k = static_cast<int>(fp->color_bits);
     if (static_cast<int>(fp->channels) != cht::channelCount(view.format)
-        || !cht::ColorQuantizer::validate(view.format, k, coreSpace(fp->color_space)))
+        || !cht::ColorQuantizer::validate(view.format, k, chtgst::toCoreSpace(fp->color_space)))
         return; // a fingerprint learned on another format cannot be applied to this one
-    cht::ColorQuantizer q(view.format, k, coreSpace(fp->color_space));
+    cht::ColorQuantizer q(view.format, k, chtgst::toCoreSpace(fp->color_space));
     cht::IndexMap map;
     q.quantize(view, region, &map);
     const cht::Box r = map.region();
@@ -591,12 +577,7 @@ static void gst_weight_overlay_class_init(GstWeightOverlayClass *klass)
         "Filter/Effect/Video",
         "Draws the tracker's colour weights, boxes, ids and the servo tile grid",
         "colorhisttrack developers");
-    GstCaps *caps = gst_caps_from_string(GST_VIDEO_CAPS_MAKE(CHT_VIDEO_FORMATS));
-    gst_element_class_add_pad_template(
-        element_class, gst_pad_template_new("sink", GST_PAD_SINK, GST_PAD_ALWAYS, caps));
-    gst_element_class_add_pad_template(
-        element_class, gst_pad_template_new("src", GST_PAD_SRC, GST_PAD_ALWAYS, caps));
-    gst_caps_unref(caps);
+    chtgst::addVideoPadTemplates(element_class);
     filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_weight_overlay_transform_frame_ip);
 
     gst_type_mark_as_plugin_api(

@@ -54,4 +54,42 @@ cht::ImageView viewOf(const GstVideoFrame &frame)
     return view;
 }
 
+cht::ColorSpace toCoreSpace(GstChtColorSpace space)
+{
+    switch (space) {
+    case GST_CHT_COLOR_SPACE_HSV:
+        return cht::ColorSpace::HSV;
+    case GST_CHT_COLOR_SPACE_LAB:
+        return cht::ColorSpace::Lab;
+    case GST_CHT_COLOR_SPACE_YUV:
+        return cht::ColorSpace::YUV;
+    default:
+        return cht::ColorSpace::RGB;
+    }
+}
+
+GstChtColorSpace toGstSpace(cht::ColorSpace space)
+{
+    switch (space) {
+    case cht::ColorSpace::HSV:
+        return GST_CHT_COLOR_SPACE_HSV;
+    case cht::ColorSpace::Lab:
+        return GST_CHT_COLOR_SPACE_LAB;
+    case cht::ColorSpace::YUV:
+        return GST_CHT_COLOR_SPACE_YUV;
+    default:
+        return GST_CHT_COLOR_SPACE_RGB;
+    }
+}
+
+void addVideoPadTemplates(GstElementClass *klass)
+{
+    GstCaps *caps = gst_caps_from_string(GST_VIDEO_CAPS_MAKE(CHT_VIDEO_FORMATS));
+    gst_element_class_add_pad_template(
+        klass, gst_pad_template_new("sink", GST_PAD_SINK, GST_PAD_ALWAYS, caps));
+    gst_element_class_add_pad_template(
+        klass, gst_pad_template_new("src", GST_PAD_SRC, GST_PAD_ALWAYS, caps));
+    gst_caps_unref(caps);
+}
+
 } // namespace chtgst

@@ -7,6 +7,8 @@
 #include <optional>
 
 #include "colorhisttrack/image.h"
+#include "colorhisttrack/quantize.h"
+#include "gstchtfingerprintmeta.h"
 
 namespace chtgst
 {
@@ -20,5 +22,12 @@ cht::ImageView viewOf(const GstVideoFrame &frame);
 // Native YUV first: decoders and cameras then hand their own format over without converting.
 #define CHT_VIDEO_FORMATS                                                                          \
     "{ I420, NV12, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, GRAY8 }"
+
+// The colour-space enum of the properties and the meta, and the core's.
+cht::ColorSpace toCoreSpace(GstChtColorSpace space);
+GstChtColorSpace toGstSpace(cht::ColorSpace space);
+
+// Adds "sink" and "src" always pads for every format the core reads (the in-place filters).
+void addVideoPadTemplates(GstElementClass *klass);
 
 } // namespace chtgst

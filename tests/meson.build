@@ -51,3 +51,15 @@ if chtbench.found()
     args : [chtbench.full_path(), meson.current_build_dir() / 'bench-smoke'],
     depends : chtbench, suite : 'bench', timeout : 300)
 endif
+
+# The examples run as a user would run them (no timing asserted).
+if build_gst and debian_python.found()
+  examples_env = environment()
+  examples_env.set('GST_PLUGIN_PATH', meson.project_build_root() / 'gst')
+  examples_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-examples.bin')
+  test('example-read-targets', debian_python,
+    args : [meson.project_source_root() / 'examples' / 'read-targets.py'],
+    env : examples_env, depends : gstcolorhisttrack, suite : 'examples')
+  test('example-servo-latency', servo_latency, args : ['50'],
+    env : examples_env, depends : gstcolorhisttrack, suite : 'examples')
+endif

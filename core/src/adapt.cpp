@@ -45,8 +45,21 @@ int borderMove(Outside outside, Inside inside, int maxOut, int maxIn, double den
 
 } // namespace
 
+double significantDensity(
+    const IndexMap &map, const Box &box, const std::vector<double> &weights, double weightThreshold)
+{
+    const Box inner = intersect(box, map.region());
+    if (inner.empty())
+        return 0.0;
+    long long n = 0;
+    for (int y = inner.y; y < inner.y + inner.height; ++y)
+        for (int x = inner.x; x < inner.x + inner.width; ++x)
+            n += weights[map.at(x, y)] >= weightThreshold ? 1 : 0;
+    return static_cast<double>(n) / static_cast<double>(inner.area());
+}
+
 Box adaptBorders(const IndexMap &map, const Box &box, const std::vector<double> &weights,
-    const AdaptParams &params, const Box &bounds)
+    const AdaptParams &params, const Box &bounds, double referenceDensity)
 {
     if (!params.enabled || box.empty())
         return box;
@@ -63,7 +76,9 @@ Box adaptBorders(const IndexMap &map, const Box &box, const std::vector<double> 
         inside += rowCount(map, significant, y, inner.x, inner.x + inner.width);
     if (inside == 0)
         return box;
-    const double density = static_cast<double>(inside) / static_cast<double>(inner.area());
+    const double density = referenceDensity > 0.0
+        ? referenceDensity
+        : static_cast<double>(inside) / static_cast<double>(inner.area());
 
     const int l = inner.x, r = inner.x + inner.width; // columns l..r-1
     const int u = inner.y, d = inner.y + inner.height; // rows u..d-1

@@ -114,6 +114,10 @@ Status Tracker::init(const ImageView &image, const Box &box)
     lostFrames_ = 0;
     particles_.reset(); // created at the first particle step
     learn(image);
+    // The user's box is the yardstick of how densely significant colours fill the object.
+    quantizer_->quantize(image, box_, &scratch_);
+    adaptDensity_
+        = significantDensity(scratch_, box_, *model_.weights, params_.adapt.weightThreshold);
     initialized_ = true;
     return Status::ok();
 }
@@ -193,8 +197,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                     // Section 5: the borders follow the significant colours of the new frame,
                     // judged by the weights learned on the last one.
                     quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
-                    box_ = adaptBorders(
-                        scratch_, box_, *model_.weights, params_.adapt, image.bounds());
+                    box_ = adaptBorders(scratch_, box_, *model_.weights, params_.adapt,
+                        image.bounds(), adaptDensity_);
                 }
                 learn(image);
             }

@@ -26,6 +26,17 @@ public:
     void SetUp() override { gst_init(nullptr, nullptr); }
 };
 
+// Every format the elements take.
+inline const auto kAllFormats = testing::Values(cht::PixelFormat::RGB, cht::PixelFormat::BGR,
+    cht::PixelFormat::RGBx, cht::PixelFormat::BGRx, cht::PixelFormat::xRGB, cht::PixelFormat::xBGR,
+    cht::PixelFormat::RGBA, cht::PixelFormat::BGRA, cht::PixelFormat::ARGB, cht::PixelFormat::ABGR,
+    cht::PixelFormat::GRAY8, cht::PixelFormat::I420, cht::PixelFormat::NV12);
+
+inline std::string formatTestName(const testing::TestParamInfo<cht::PixelFormat> &info)
+{
+    return cht::pixelFormatName(info.param);
+}
+
 inline const char *gstFormatName(cht::PixelFormat f)
 {
     return cht::pixelFormatName(f);

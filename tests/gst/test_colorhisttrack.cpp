@@ -69,14 +69,7 @@ TEST_P(Formats, TracksTheGeneratedTarget)
     gst_harness_teardown(h);
 }
 
-INSTANTIATE_TEST_SUITE_P(Caps, Formats,
-    testing::Values(PixelFormat::RGB, PixelFormat::BGR, PixelFormat::RGBx, PixelFormat::BGRx,
-        PixelFormat::xRGB, PixelFormat::xBGR, PixelFormat::RGBA, PixelFormat::BGRA,
-        PixelFormat::ARGB, PixelFormat::ABGR, PixelFormat::GRAY8, PixelFormat::I420,
-        PixelFormat::NV12),
-    [](const testing::TestParamInfo<PixelFormat> &info) {
-        return std::string(cht::pixelFormatName(info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(Caps, Formats, kAllFormats, formatTestName);
 
 TEST(ColorHistTrack, RefusesUnsupportedCaps)
 {

@@ -194,14 +194,7 @@ TEST_P(Regions, OnlyTheChosenRegionChanges)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, Regions,
-    testing::Values(PixelFormat::RGB, PixelFormat::BGR, PixelFormat::RGBx, PixelFormat::BGRx,
-        PixelFormat::xRGB, PixelFormat::xBGR, PixelFormat::RGBA, PixelFormat::BGRA,
-        PixelFormat::ARGB, PixelFormat::ABGR, PixelFormat::GRAY8, PixelFormat::I420,
-        PixelFormat::NV12),
-    [](const testing::TestParamInfo<PixelFormat> &info) {
-        return std::string(cht::pixelFormatName(info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(Formats, Regions, kAllFormats, formatTestName);
 
 TEST(WeightOverlay, BoxesFromRoiMetaAloneWithStableIdColours)
 {

@@ -17,10 +17,18 @@ namespace cht
 // half the box's own density, in while the lines inside hold them below 15 % of it. A box
 // with no significant pixel, or a move below minSize, is left as it is. `map` must cover
 // expand(box, maxStep) within bounds.
+// `referenceDensity` > 0 replaces the box's own density as the yardstick (the tracker passes
+// the density of the first, user-given box, so that a box cannot ratchet itself smaller or
+// larger); 0 uses the current box's.
 Box adaptBorders(const IndexMap &map, const Box &box, const std::vector<double> &weights,
-    const AdaptParams &params, const Box &bounds);
+    const AdaptParams &params, const Box &bounds, double referenceDensity = 0.0);
 
-// The share of a line's pixels that are significant, relative to which borders move.
+// The share of significant pixels in `box` (map must cover it).
+double significantDensity(const IndexMap &map, const Box &box, const std::vector<double> &weights,
+    double weightThreshold);
+
+// Shares of significant pixels, relative to the yardstick density, at which borders move
+// (0.5 out, 0.15 in: chosen on the benchmark; see docs/benchmarks.md).
 constexpr double kGrowDensity = 0.5;
 constexpr double kShrinkDensity = 0.15;
 

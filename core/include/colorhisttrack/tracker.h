@@ -156,6 +156,7 @@ private:
     int lowFrames_ = 0;
     int lostFrames_ = 0;
     std::unique_ptr<ParticleFilter> particles_;
+    double adaptDensity_ = 0.0;
     WindowCost particleCost_;
 };
 
