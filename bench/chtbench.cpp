@@ -594,11 +594,14 @@ void printAccuracy(const std::string &title, const AccuracyReport &rep, std::ost
         const chtbench::Scores avg = chtbench::average(rep.perTracker.at(t));
         const chtbench::Spread sp = chtbench::spread(rep.msPerTracker.at(t));
         std::printf("   %.3f        ", avg.auc);
-        Series s{t + " [" + std::to_string(avg.auc).substr(0, 5) + "]", {}, avg.success};
+        char label[96];
+        std::snprintf(label, sizeof label, "%s [%.3f]", t.c_str(), avg.auc);
+        Series s{label, {}, avg.success};
         for (int i = 0; i < chtbench::kSuccessThresholds; ++i)
             s.x.push_back(i / 20.0);
         success.push_back(s);
-        Series p{t + " [" + std::to_string(avg.precision20).substr(0, 5) + "]", {}, avg.precision};
+        std::snprintf(label, sizeof label, "%s [%.3f]", t.c_str(), avg.precision20);
+        Series p{label, {}, avg.precision};
         for (int d = 0; d <= 50; ++d)
             p.x.push_back(d);
         precision.push_back(p);

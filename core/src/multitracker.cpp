@@ -133,8 +133,11 @@ std::vector<TargetReport> MultiTracker::update(const ImageView &image)
         if (t.needsInit) {
             Status s = t.tracker.init(image, t.pendingBox);
             if (!s) {
+                // Its box does not fit this frame (after a resolution change): it cannot be
+                // tracked any more and is dropped, reported once.
                 r.ok = false;
-                r.error = s.message();
+                r.dropped = true;
+                r.error = s.message() + "; target dropped";
                 r.box = t.pendingBox;
                 return;
             }
@@ -160,6 +163,9 @@ std::vector<TargetReport> MultiTracker::update(const ImageView &image)
         r.event = result.event;
         r.lostFrames = result.lostFrames;
     });
+    for (const TargetReport &r : reports)
+        if (r.dropped)
+            remove(r.id);
     return reports;
 }
 

@@ -22,6 +22,7 @@ struct TargetReport {
     TargetState state = TargetState::Tracking;
     TargetEvent event = TargetEvent::None;
     bool ok = true; // false: this target's update failed (see error); the others went on
+    bool dropped = false; // the target was removed (its box no longer fits the frame)
     std::string error;
 };
 
