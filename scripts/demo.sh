@@ -4,20 +4,22 @@
 # three coloured targets moving over a textured background, encodes it to an AVI file, and runs
 # it through the real pipeline (filesrc ! decodebin ! colorhisttrack ! weightoverlay ! encoder)
 # into an annotated WebM video. Usage: scripts/demo.sh [output-dir]
+# (BUILD_DIR selects the build folder, default build.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/demo}
 ./scripts/install-deps.sh
-[ -f build/build.ninja ] || meson setup build
-meson compile -C build >/dev/null
+build=${BUILD_DIR:-build}
+[ -f "$build/build.ninja" ] || meson setup "$build"
+meson compile -C "$build" >/dev/null
 mkdir -p "$out"
 width=640 height=480 frames=150
 # Seed 8: three targets whose paths never cross (crossing targets are discussed in
 # docs/algorithm.md under limitations). The start boxes are 6 px too large on each side, as
 # a user's drag would be, so the weight view shows background pixels dark inside them.
-roi=$(build/examples/chtgen --width $width --height $height --frames $frames --targets 3 \
+roi=$("$build"/examples/chtgen --width $width --height $height --frames $frames --targets 3 \
         --seed 8 --raw "$out/clip.rgb" --print-roi --roi-margin 6)
-export GST_PLUGIN_PATH="$PWD/build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+export GST_PLUGIN_PATH="$PWD/$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 
 gst-launch-1.0 -q filesrc location="$out/clip.rgb" \
   ! rawvideoparse width=$width height=$height format=rgb framerate=25/1 \

@@ -33,7 +33,7 @@ endif
 # Docs that cannot drift: every pipeline in the docs runs, and the element reference matches
 # the registry (and gst-inspect-1.0 shows every property with its documentation).
 debian_python = find_program('/usr/bin/python3', required : false)
-if build_gst and debian_python.found() and chtgen.found()
+if build_gst and debian_python.found() and chtgen.found() and not get_option('docs').disabled()
   docs_env = environment()
   docs_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-docs.bin')
   test('doc-pipelines', debian_python,
@@ -43,6 +43,12 @@ if build_gst and debian_python.found() and chtgen.found()
     args : [meson.project_source_root() / 'tools' / 'element-reference.py',
             meson.project_build_root(), '--check', meson.project_source_root() / 'docs' / 'elements.md'],
     env : docs_env, depends : gstcolorhisttrack, suite : 'docs')
+  # ninja -C build update-element-reference rewrites docs/elements.md from the registry.
+  run_target('update-element-reference',
+    command : ['sh', '-c', '"$0" "$1" "$2" > "$3"', debian_python,
+               meson.project_source_root() / 'tools' / 'element-reference.py',
+               meson.project_build_root(), meson.project_source_root() / 'docs' / 'elements.md'],
+    depends : gstcolorhisttrack)
 endif
 
 # A smoke run of the benchmark on a few generated frames (no timing is asserted anywhere).

@@ -146,8 +146,9 @@ INSTANTIATE_TEST_SUITE_P(Baud, PtyRates, testing::Values(9600u, 115200u));
 TEST(TileServo, ChoosesTheTargetAndSendsTheLostByte)
 {
     Pty pty;
-    GstHarness *h = servoHarness("device=" + pty.name + " target-id=2");
+    GstHarness *h = servoHarness("device=" + pty.name + " target-id=2 post-messages=true");
     GstElement *servo = servoOf(h);
+    BusWatch bus(servo);
     const Box left{0, 130, 20, 20}, right{340, 130, 20, 20};
     gst_harness_push(h, roiBuffer({{1, left}, {2, right}}, 0)); // id 2: far right, middle row
     gst_harness_push(h, roiBuffer({{1, left}}, 1)); // id 2 absent: centre byte
@@ -166,6 +167,18 @@ TEST(TileServo, ChoosesTheTargetAndSendsTheLostByte)
     gst_harness_push(h, roiBuffer({{1, left}}, 5)); // column 0 -> -7, inverted +7 -> 14; row 7
     gst_harness_push(h, roiBuffer({}, 6)); // centre in offset encoding
     EXPECT_EQ(pty.read(), (std::vector<std::uint8_t>{0x07, 0x00, 0x09, 0xAA, 0x7E, 0x77}));
+    // One tileservo message per byte written, with the byte and the tile.
+    std::vector<int> posted;
+    for (GstMessage *m : bus.drain()) {
+        const GstStructure *st = gst_message_get_structure(m);
+        if (st && gst_structure_has_name(st, "tileservo")) {
+            int b = -1;
+            gst_structure_get_int(st, "byte", &b);
+            posted.push_back(b);
+        }
+        gst_message_unref(m);
+    }
+    EXPECT_EQ(posted, (std::vector<int>{0x07, 0x00, 0x09, 0xAA, 0x7E, 0x77}));
     g_object_get(servo, "last-tile-x", &tx, nullptr);
     EXPECT_EQ(tx, -1); // no target in the last frame
     gst_object_unref(servo);
