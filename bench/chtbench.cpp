@@ -46,6 +46,8 @@ public:
     virtual ~AnyTracker() = default;
     virtual bool init(const cv::Mat &frame, const RectF &box) = 0;
     virtual RectF update(const cv::Mat &frame) = 0;
+    // Anything worth printing after a timing run.
+    virtual std::string detail() const { return {}; }
 };
 
 cht::ImageView viewOf(const cv::Mat &m)
@@ -78,6 +80,17 @@ public:
             return RectF{0, 0, 0, 0, false};
         // OTB has no "lost": the last known box is reported, as a user's overlay would show.
         return RectF{double(r.box.x), double(r.box.y), double(r.box.width), double(r.box.height)};
+    }
+    std::string detail() const override
+    {
+        const cht::WindowCost &c = tracker_.particleCost();
+        if (c.rebuildUpdates == 0)
+            return {};
+        char buf[96];
+        std::snprintf(buf, sizeof buf,
+            "  (particle measurements: %.1f%% of the pixel updates of rebuilding each)",
+            100.0 * static_cast<double>(c.pixelUpdates) / static_cast<double>(c.rebuildUpdates));
+        return buf;
     }
 
 private:
@@ -659,6 +672,7 @@ void speed(const Options &opt, std::ostream &json)
         }
         Sequence seq{"speed", mats, {}};
         const cht::Box t0 = gen.truth(0, 0);
+        std::string lastDetail;
         auto timeIt = [&](const std::function<std::unique_ptr<AnyTracker>()> &make, int bw,
                           int bh) {
             auto tracker = make();
@@ -670,6 +684,7 @@ void speed(const Options &opt, std::ostream &json)
                 tracker->update(mats[static_cast<std::size_t>(n)]);
                 ms.push_back(msSince(t));
             }
+            lastDetail = tracker->detail();
             return chtbench::spread(ms);
         };
         json << (firstRes ? "" : ",") << "\"" << w << "x" << h << "\":{";
@@ -728,7 +743,7 @@ void speed(const Options &opt, std::ostream &json)
                     std::printf(
                         "  cht-%-10s m=%-3d %3dx%-3d %8.3f ms [%.3f .. %.3f]  %8.0f fps%s\n",
                         method, m, sw, sh, s.median, s.p10, s.p90, 1000.0 / s.median,
-                        ratios.c_str());
+                        (ratios + lastDetail).c_str());
                     json << (first ? "" : ",") << "{\"method\":\"" << method << "\",\"m\":" << m
                          << ",\"box\":[" << sw << "," << sh << "],\"median\":" << s.median
                          << ",\"p10\":" << s.p10 << ",\"p90\":" << s.p90
