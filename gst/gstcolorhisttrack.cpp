@@ -779,6 +779,11 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         cht::Status valid = cht::validateParams(settings.params, view.format);
         if (!st.tracker) {
             st.appliedParams = valid ? settings.params : cht::TrackerParams{};
+            if (!valid) {
+                out.warnings.push_back(
+                    std::string("settings not applied, using the defaults: ") + valid.message());
+                st.paramsRejected = true;
+            }
             st.tracker = std::make_unique<cht::MultiTracker>(st.appliedParams, settings.threads);
         } else if (!valid) {
             if (!st.paramsRejected)

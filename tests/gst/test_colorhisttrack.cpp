@@ -259,6 +259,25 @@ TEST(ColorHistTrack, PropertyChangesWhilePlaying)
     gst_harness_teardown(h);
 }
 
+TEST(ColorHistTrack, InvalidSettingsAtStartWarnAndUseDefaults)
+{
+    // k = 7 cannot be checked until the format is known (it is valid for GRAY8).
+    auto gen = scene();
+    const std::string launch = "colorhisttrack name=t color-bits=7 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    for (int n = 0; n < 3; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        EXPECT_EQ(roisOf(out).size(), 1u);
+        gst_buffer_unref(out);
+    }
+    EXPECT_EQ(bus.warningsContaining("k = 7"), 1);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
 TEST(ColorHistTrack, MalformedRoiIsRefusedWithAWarning)
 {
     auto gen = scene();
