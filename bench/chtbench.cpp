@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -236,6 +237,8 @@ std::vector<TrackerKind> trackerKinds(int radius, const std::vector<std::string>
         {"cht-particle",
             oursWith([](cht::TrackerParams &p) { p.method = cht::SearchMethod::Particle; }), true},
         {"cht-adapt", oursWith([](cht::TrackerParams &p) { p.adapt.enabled = true; }), true},
+        {"cht-auto", oursWith([](cht::TrackerParams &p) { p.method = cht::SearchMethod::Auto; }),
+            true},
         {"KCF", [] { return std::make_unique<OpenCvTracker>(cv::TrackerKCF::create()); }, false},
         {"CSRT", [] { return std::make_unique<OpenCvTracker>(cv::TrackerCSRT::create()); }, false},
         {"MOSSE",

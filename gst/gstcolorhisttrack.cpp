@@ -69,6 +69,7 @@ constexpr int kDefaultAdaptMaxStep = 2;
 constexpr int kDefaultAdaptMinSize = 8;
 constexpr double kDefaultLearnThreshold = 0.6;
 constexpr double kDefaultParticleSharpness = 50.0;
+constexpr double kDefaultAutoMaxSpeed = 4.0;
 constexpr gboolean kDefaultFingerprintMeta = TRUE;
 // Smallest mouse drag, in pixels each way, that starts a target (smaller ones are clicks).
 constexpr double kMinDrag = 4.0;
@@ -100,6 +101,7 @@ enum {
     PROP_ADAPT_MIN_SIZE,
     PROP_LEARN_THRESHOLD,
     PROP_PARTICLE_SHARPNESS,
+    PROP_AUTO_MAX_SPEED,
     PROP_FINGERPRINT_META,
     PROP_TARGET_COUNT,
 };
@@ -175,6 +177,9 @@ GType gst_color_hist_track_method_get_type(void)
                "exhaustive"},
             {GST_COLOR_HIST_TRACK_METHOD_PARTICLE,
                 "Particle filter over the displacement (smooth, slow motion)", "particle"},
+            {GST_COLOR_HIST_TRACK_METHOD_AUTO,
+                "Particle filter while the target is slower than auto-max-speed, else exhaustive",
+                "auto"},
             {0, nullptr, nullptr}};
     if (g_once_init_enter(&type))
         g_once_init_leave(&type, g_enum_register_static("GstColorHistTrackMethod", values));
@@ -289,9 +294,17 @@ static void gst_color_hist_track_set_property(
     Settings &s = priv->settings;
     switch (prop_id) {
     case PROP_METHOD:
-        s.params.method = g_value_get_enum(value) == GST_COLOR_HIST_TRACK_METHOD_PARTICLE
-            ? cht::SearchMethod::Particle
-            : cht::SearchMethod::Exhaustive;
+        switch (g_value_get_enum(value)) {
+        case GST_COLOR_HIST_TRACK_METHOD_PARTICLE:
+            s.params.method = cht::SearchMethod::Particle;
+            break;
+        case GST_COLOR_HIST_TRACK_METHOD_AUTO:
+            s.params.method = cht::SearchMethod::Auto;
+            break;
+        default:
+            s.params.method = cht::SearchMethod::Exhaustive;
+            break;
+        }
         break;
     case PROP_SEARCH_RADIUS:
         s.params.searchRadius = g_value_get_int(value);
@@ -367,6 +380,9 @@ static void gst_color_hist_track_set_property(
     case PROP_PARTICLE_SHARPNESS:
         s.params.particle.sharpness = g_value_get_double(value);
         break;
+    case PROP_AUTO_MAX_SPEED:
+        s.params.particle.autoMaxSpeed = g_value_get_double(value);
+        break;
     case PROP_FINGERPRINT_META:
         s.fingerprintMeta = g_value_get_boolean(value);
         break;
@@ -395,8 +411,9 @@ static void gst_color_hist_track_get_property(
         break;
     case PROP_METHOD:
         g_value_set_enum(value,
-            s.params.method == cht::SearchMethod::Particle
-                ? GST_COLOR_HIST_TRACK_METHOD_PARTICLE
+            s.params.method == cht::SearchMethod::Particle ? GST_COLOR_HIST_TRACK_METHOD_PARTICLE
+                : s.params.method == cht::SearchMethod::Auto
+                ? GST_COLOR_HIST_TRACK_METHOD_AUTO
                 : GST_COLOR_HIST_TRACK_METHOD_EXHAUSTIVE);
         break;
     case PROP_SEARCH_RADIUS:
@@ -467,6 +484,9 @@ static void gst_color_hist_track_get_property(
         break;
     case PROP_PARTICLE_SHARPNESS:
         g_value_set_double(value, s.params.particle.sharpness);
+        break;
+    case PROP_AUTO_MAX_SPEED:
+        g_value_set_double(value, s.params.particle.autoMaxSpeed);
         break;
     case PROP_FINGERPRINT_META:
         g_value_set_boolean(value, s.fingerprintMeta);
@@ -992,6 +1012,11 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
             "Move each box border to the target's strongly weighted colours "
             "(the paper's section 5: shape and size)",
             kDefaultAdaptSize, rw));
+    g_object_class_install_property(gobject_class, PROP_AUTO_MAX_SPEED,
+        g_param_spec_double("auto-max-speed", "Auto max speed",
+            "method=auto: smoothed target speed, pixels per frame, below which the particle "
+            "filter is used instead of the exhaustive search",
+            0.0, 1000.0, kDefaultAutoMaxSpeed, rw));
     g_object_class_install_property(gobject_class, PROP_FINGERPRINT_META,
         g_param_spec_boolean("fingerprint-meta", "Fingerprint meta",
             "Attach each target's colour weights as GstChtFingerprintMeta (for "

@@ -13,6 +13,12 @@
 namespace cht
 {
 
+namespace
+{
+// method = Auto searches exhaustively for this many frames before it trusts its velocity.
+constexpr int kAutoWarmUp = 5;
+} // namespace
+
 Status validateParams(const TrackerParams &params, PixelFormat format)
 {
     if (Status s = ColorQuantizer::validate(format, params.colorBits, params.colorSpace); !s)
@@ -112,6 +118,8 @@ Status Tracker::init(const ImageView &image, const Box &box)
     state_ = TargetState::Tracking;
     lowFrames_ = 0;
     lostFrames_ = 0;
+    velocityX_ = velocityY_ = 0.0;
+    motionFrames_ = 0;
     particles_.reset(); // created at the first particle step
     learn(image);
     // The user's box is the yardstick of how densely significant colours fill the object.
@@ -144,7 +152,16 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     m = std::min(m, whole);
     quantizer_->quantize(image, expand(box_, m), &scratch_);
     SearchResult found;
-    if (params_.method == SearchMethod::Particle && state_ == TargetState::Tracking) {
+    // Slow: the smoothed velocity's magnitude, after a few frames of exhaustive search to learn it.
+    const bool slow = motionFrames_ >= kAutoWarmUp
+        && std::hypot(velocityX_, velocityY_) < params_.particle.autoMaxSpeed;
+    const bool useParticles = state_ == TargetState::Tracking
+        && (params_.method == SearchMethod::Particle
+            || (params_.method == SearchMethod::Auto && slow));
+    if (params_.method == SearchMethod::Auto && !useParticles)
+        particles_.reset(); // started afresh, at the current box, when motion calms down
+    usedParticles_ = useParticles;
+    if (useParticles) {
         if (!particles_) {
             // Started now, or the method or its parameters changed while tracking.
             particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
@@ -207,6 +224,12 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
         }
     }
     out.box = box_;
+    if (state_ == TargetState::Tracking) {
+        constexpr double kSmoothing = 0.3;
+        velocityX_ += kSmoothing * (found.dx - velocityX_);
+        velocityY_ += kSmoothing * (found.dy - velocityY_);
+        ++motionFrames_;
+    }
     out.dx = found.dx;
     out.dy = found.dy;
     out.state = state_;

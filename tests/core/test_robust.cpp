@@ -315,3 +315,37 @@ TEST(Lost, LeavingTheFrameIsLostNotBackground)
     for (int n = gone + 4; n < 70; ++n)
         EXPECT_EQ(r.results[static_cast<std::size_t>(n - 1)].state, TargetState::Lost) << n;
 }
+
+TEST(Auto, ChoosesParticlesForSlowTargetsAndExhaustiveForFastOnes)
+{
+    auto usage = [](const synth::SequenceSpec &spec, const TrackerParams &params) {
+        synth::SequenceGenerator gen(spec);
+        std::vector<std::uint8_t> rgb;
+        gen.render(0, rgb);
+        const ImageView view = ImageView::packed(
+            PixelFormat::RGB, rgb.data(), spec.width * 3, spec.width, spec.height);
+        Tracker t(params);
+        EXPECT_TRUE(t.init(view, gen.truth(0, 0)));
+        int particleFrames = 0;
+        for (int n = 1; n < spec.frames; ++n) {
+            gen.render(n, rgb);
+            TrackResult r;
+            EXPECT_TRUE(t.update(view, &r));
+            particleFrames += t.usedParticles() ? 1 : 0;
+        }
+        return static_cast<double>(particleFrames) / (spec.frames - 1);
+    };
+    TrackerParams automatic;
+    automatic.searchRadius = 40;
+    automatic.method = SearchMethod::Auto;
+    EXPECT_GT(usage(smoothScene(1), automatic), 0.85);
+    EXPECT_LT(usage(erraticScene(1), automatic), 0.5);
+    // On the erratic target it is a compromise: far better than the particle filter alone,
+    // not as good as the exhaustive search alone (docs/benchmarks.md gives the figures).
+    TrackerParams particle = automatic;
+    particle.method = SearchMethod::Particle;
+    const double autoIou = track(erraticScene(1), automatic).meanIou;
+    EXPECT_GT(autoIou, 0.75);
+    EXPECT_GT(autoIou, track(erraticScene(1), particle).meanIou + 0.2);
+    EXPECT_GT(track(smoothScene(1), automatic).meanIou, 0.95);
+}

@@ -19,6 +19,9 @@ namespace cht
 enum class SearchMethod {
     Exhaustive, // every displacement in {-m..m}^2 (section 4)
     Particle, // a particle filter over the displacement (section 6)
+    // The particle filter while the target moves slowly and smoothly, the exhaustive search
+    // otherwise (the switch the paper makes by hand, section 7).
+    Auto,
 };
 
 struct ParticleParams {
@@ -30,6 +33,9 @@ struct ParticleParams {
     // expectation is not pulled towards the particle cloud's centre by half-overlapping
     // windows (docs/algorithm.md, section 6).
     double sharpness = 50.0;
+    // method = Auto: the particle filter is used while the target's smoothed speed stays below
+    // this, pixels per frame (chosen on the benchmark, docs/benchmarks.md).
+    double autoMaxSpeed = 4.0;
     std::uint32_t seed = 1; // the filter's random stream; same seed, same result
 };
 
@@ -137,6 +143,8 @@ public:
     // Pixel updates the particle filter's measurements made, and what rebuilding every
     // particle's histogram would have made (method = Particle).
     const WindowCost &particleCost() const { return particleCost_; }
+    // Whether the last update used the particle filter (method = Particle, or Auto's choice).
+    bool usedParticles() const { return usedParticles_; }
     int lostFrames() const { return lostFrames_; }
     const ColorModel &model() const { return model_; }
 
@@ -157,6 +165,10 @@ private:
     int lostFrames_ = 0;
     std::unique_ptr<ParticleFilter> particles_;
     double adaptDensity_ = 0.0;
+    // Smoothed velocity (pixels per frame) and frames observed, for method = Auto.
+    double velocityX_ = 0.0, velocityY_ = 0.0;
+    int motionFrames_ = 0;
+    bool usedParticles_ = false;
     WindowCost particleCost_;
 };
 
