@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "colorhisttrack/boxlist.h"
+#include "gstchtfingerprintmeta.h"
 #include "gsttest.h"
 
 using namespace gsttest;
@@ -208,6 +209,45 @@ TEST(Pipelines, SeekFlushesAndTrackingGoesOn)
     gst_object_unref(sink);
     gst_object_unref(pipeline);
     std::filesystem::remove(file);
+}
+
+TEST(Pipelines, FingerprintMetaFollowsScaling)
+{
+    // videoscale transforms metas tagged "video" and "size": the fingerprint box is scaled
+    // with the frame, as the ROI meta is, and the weights are carried, not copied.
+    cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 5, 1, 4));
+    const Box b = gen.truth(0, 0);
+    const std::string launch = "appsrc name=src format=time ! colorhisttrack roi=\""
+        + cht::formatBoxList({b})
+        + "\" ! videoscale ! video/x-raw,width=640,height=480 ! appsink "
+          "name=sink sync=false";
+    GstElement *pipeline = gst_parse_launch(launch.c_str(), nullptr);
+    ASSERT_NE(pipeline, nullptr);
+    GstElement *src = gst_bin_get_by_name(GST_BIN(pipeline), "src");
+    GstElement *sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
+    GstCaps *caps = gst_caps_from_string(capsString(cht::PixelFormat::RGB, 320, 240).c_str());
+    gst_app_src_set_caps(GST_APP_SRC(src), caps);
+    gst_caps_unref(caps);
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    gst_app_src_push_buffer(GST_APP_SRC(src), frameBuffer(gen, 0, cht::PixelFormat::RGB));
+    gst_app_src_end_of_stream(GST_APP_SRC(src));
+    GstSample *sample = gst_app_sink_pull_sample(GST_APP_SINK(sink));
+    ASSERT_NE(sample, nullptr);
+    GstBuffer *buf = gst_sample_get_buffer(sample);
+    GstChtFingerprintMeta *fp = gst_buffer_get_cht_fingerprint_meta_for_id(buf, 1);
+    ASSERT_NE(fp, nullptr);
+    EXPECT_EQ((Box{fp->x, fp->y, fp->width, fp->height}),
+        (Box{b.x * 2, b.y * 2, b.width * 2, b.height * 2}));
+    EXPECT_EQ(fp->color_bits, 4u);
+    EXPECT_GT(gsize(g_bytes_get_size(fp->weights)), gsize(0));
+    const auto rois = roisOf(buf);
+    ASSERT_EQ(rois.size(), 1u);
+    EXPECT_EQ(rois[0].box, (Box{b.x * 2, b.y * 2, b.width * 2, b.height * 2}));
+    gst_sample_unref(sample);
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(src);
+    gst_object_unref(sink);
+    gst_object_unref(pipeline);
 }
 
 int main(int argc, char **argv)
