@@ -3,6 +3,9 @@
 // playing, navigation, upstream seeds, bad input, resolution changes and flushes.
 #include <gst/video/navigation.h>
 
+#include <atomic>
+#include <thread>
+
 #include "colorhisttrack/boxlist.h"
 #include "gstchtfingerprintmeta.h"
 #include "gsttest.h"
@@ -506,6 +509,52 @@ TEST(ColorHistTrack, OccludedTargetIsLostAndReacquired)
     EXPECT_LT(lostAt, 26);
     EXPECT_GE(backAt, 40);
     EXPECT_LT(backAt, 45);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, PropertiesAndSignalsFromAnotherThreadWhileStreaming)
+{
+    // An application changes settings and targets from its own thread while frames flow.
+    auto gen = scene(3, 60);
+    const std::string launch = "colorhisttrack name=t threads=2 search-radius=12 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    std::atomic<bool> stop{false};
+    std::thread app([&] {
+        int i = 0;
+        while (!stop.load()) {
+            g_object_set(t, "search-radius", 8 + (i % 3) * 8, "color-bits", 3 + (i % 3), "method",
+                i % 3, "adapt-size", (i % 2) == 0, "threads", 1 + i % 2, nullptr);
+            guint id = 0;
+            const Box b = gen.truth(1 + i % 2, 0);
+            g_signal_emit_by_name(t, "add-target", b.x, b.y, b.width, b.height, &id);
+            gboolean removed = FALSE;
+            g_signal_emit_by_name(t, "remove-target", id > 2 ? id - 1 : 1u, &removed);
+            guint count = 0;
+            g_object_get(t, "target-count", &count, nullptr);
+            if (i % 7 == 0)
+                g_object_set(t, "roi", cht::formatBoxList({gen.truth(0, 0)}).c_str(), nullptr);
+            ++i;
+            g_usleep(500);
+        }
+    });
+    guint lastId = 0;
+    for (int n = 0; n < 60; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        ASSERT_NE(out, nullptr);
+        for (const Roi &r : roisOf(out)) {
+            EXPECT_GE(r.confidence, 0.0);
+            EXPECT_LE(r.confidence, 1.0);
+            EXPECT_TRUE(cht::contains(Box{0, 0, 320, 240}, r.box));
+            lastId = std::max(lastId, static_cast<guint>(r.id));
+        }
+        gst_buffer_unref(out);
+    }
+    stop = true;
+    app.join();
+    EXPECT_GT(lastId, 3u); // targets came and went while streaming
     gst_object_unref(t);
     gst_harness_teardown(h);
 }
