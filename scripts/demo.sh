@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/demo}
 ./scripts/install-deps.sh
-build=${BUILD_DIR:-build}
+build=$(realpath -m "${BUILD_DIR:-build}")
 [ -f "$build/build.ninja" ] || meson setup "$build"
 meson compile -C "$build" >/dev/null
 mkdir -p "$out"
@@ -19,7 +19,7 @@ width=640 height=480 frames=150
 # a user's drag would be, so the weight view shows background pixels dark inside them.
 roi=$("$build"/examples/chtgen --width $width --height $height --frames $frames --targets 3 \
         --seed 8 --raw "$out/clip.rgb" --print-roi --roi-margin 6)
-export GST_PLUGIN_PATH="$PWD/$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 
 gst-launch-1.0 -q filesrc location="$out/clip.rgb" \
   ! rawvideoparse width=$width height=$height format=rgb framerate=25/1 \
