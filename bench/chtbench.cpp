@@ -823,6 +823,17 @@ int main(int argc, char **argv)
     Options opt;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
+        // A non-negative integer argument, or a usage error naming the option.
+        auto number = [&](const std::string &text) {
+            char *end = nullptr;
+            const long v = std::strtol(text.c_str(), &end, 10);
+            if (text.empty() || *end != '\0' || v < 0 || v > 1000000) {
+                std::fprintf(stderr, "chtbench: %s needs a non-negative integer, not \"%s\"\n",
+                    a.c_str(), text.c_str());
+                std::exit(2);
+            }
+            return static_cast<int>(v);
+        };
         auto value = [&]() -> std::string {
             if (i + 1 >= argc) {
                 usage();
@@ -847,11 +858,11 @@ int main(int argc, char **argv)
         } else if (a == "--out")
             opt.out = value();
         else if (a == "--frames")
-            opt.maxFrames = std::atoi(value().c_str());
+            opt.maxFrames = number(value());
         else if (a == "--gen-frames")
-            opt.generatedFrames = std::max(3, std::atoi(value().c_str()));
+            opt.generatedFrames = std::max(3, number(value()));
         else if (a == "--radius")
-            opt.radius = std::atoi(value().c_str());
+            opt.radius = number(value());
         else if (a == "--quick")
             opt.quick = true;
         else if (a == "--only") {
