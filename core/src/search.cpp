@@ -5,6 +5,7 @@
 #include "colorhisttrack/threadpool.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <tuple>
 
@@ -320,6 +321,36 @@ void exhaustiveMeritMap(const IndexMap &map, const Box &box, int radius, const B
         part.dyMax = out->range.dyMin + static_cast<int>((b + 1) * rows / bands) - 1;
         scan(part);
     });
+}
+
+FusedChoice chooseFused(const MeritMap &merits, const std::vector<float> &templ, double weight,
+    double selfMerit, double colorFloor)
+{
+    const DisplacementRange &r = merits.range;
+    const bool fused = !templ.empty();
+    std::int64_t floor = 0;
+    if (fused && colorFloor > 0.0) {
+        const std::int64_t top = *std::max_element(merits.values.begin(), merits.values.end());
+        floor = static_cast<std::int64_t>(std::ceil(colorFloor * static_cast<double>(top)));
+    }
+    FusedChoice best;
+    bool first = true;
+    std::size_t i = 0;
+    for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+        for (int dx = r.dxMin; dx <= r.dxMax; ++dx, ++i) {
+            const std::int64_t merit = merits.values[i];
+            if (merit < floor)
+                continue;
+            const double t = fused ? templ[i] : 0.0;
+            const double c = merit / selfMerit;
+            const double score = fused ? weight * t + (1.0 - weight) * c : c;
+            if (first || score > best.score
+                || (score == best.score && beatsBest(0, dx, dy, 0, best.dx, best.dy))) {
+                first = false;
+                best = FusedChoice{dx, dy, merit, t, score};
+            }
+        }
+    return best;
 }
 
 } // namespace cht

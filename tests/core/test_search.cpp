@@ -200,3 +200,35 @@ TEST(ExhaustiveSearch, DisplacementRangeKeepsTheBoxInside)
     EXPECT_EQ(r.dyMax, 2);
     EXPECT_TRUE(displacementRange(Box{0, 0, 30, 5}, 5, Box{0, 0, 20, 15}).empty());
 }
+
+TEST(FusedChoice, HandComputedWithAndWithoutTheColourFloor)
+{
+    // A 3x1 map of displacements dx = -1, 0, 1: merits 10, 80, 100 (self 100), template 0.9,
+    // 0.5, 0.1 there.
+    MeritMap m;
+    m.range = DisplacementRange{-1, 1, 0, 0};
+    m.values = {10, 80, 100};
+    const std::vector<float> t = {0.9f, 0.5f, 0.1f};
+    // Colour only: the best merit, dx = 1.
+    FusedChoice c = chooseFused(m, {}, 0.7, 100.0, 0.5);
+    EXPECT_EQ(c.dx, 1);
+    EXPECT_EQ(c.merit, 100);
+    EXPECT_DOUBLE_EQ(c.score, 1.0);
+    // Weight 0.7, no floor: 0.7 * 0.9 + 0.3 * 0.1 = 0.66 at dx = -1 beats 0.59 and 0.37.
+    c = chooseFused(m, t, 0.7, 100.0, 0.0);
+    EXPECT_EQ(c.dx, -1);
+    EXPECT_NEAR(c.score, 0.66, 1e-6);
+    EXPECT_FLOAT_EQ(static_cast<float>(c.templateValue), 0.9f);
+    // Floor 0.5: merit 10 < 50 cannot be chosen; dx = 0 (0.59) wins over dx = 1 (0.37).
+    c = chooseFused(m, t, 0.7, 100.0, 0.5);
+    EXPECT_EQ(c.dx, 0);
+    EXPECT_NEAR(c.score, 0.7 * 0.5 + 0.3 * 0.8, 1e-6);
+    // Floor 0.81: only dx = 1 is left.
+    EXPECT_EQ(chooseFused(m, t, 0.7, 100.0, 0.81).dx, 1);
+    // Ties: the smaller displacement wins.
+    MeritMap flat;
+    flat.range = DisplacementRange{-1, 1, -1, 1};
+    flat.values.assign(9, 50);
+    EXPECT_EQ(chooseFused(flat, std::vector<float>(9, 0.2f), 0.5, 100.0, 0.5).dx, 0);
+    EXPECT_EQ(chooseFused(flat, std::vector<float>(9, 0.2f), 0.5, 100.0, 0.5).dy, 0);
+}

@@ -71,6 +71,21 @@ void exhaustiveMeritMap(const IndexMap &map, const Box &box, int radius, const B
     const Histogram &target, const std::vector<std::int64_t> &weights, MeritMap *out,
     ThreadPool *pool = nullptr);
 
+// The fused choice over a merit map (the template cue): score = weight * t + (1 - weight) *
+// merit / selfMerit at every displacement, t the template's answer there (templ, laid out as
+// map.values); an empty templ means colour only. Displacements whose merit is
+// below colorFloor times the best merit of the map cannot be chosen (0 = all may), so that the
+// template cannot take the box to a place whose colours are much worse than the best the area
+// offers. Ties: beatsBest's order on (dx, dy). The map must not be empty.
+struct FusedChoice {
+    int dx = 0, dy = 0;
+    std::int64_t merit = 0;
+    double templateValue = 0.0;
+    double score = 0.0;
+};
+FusedChoice chooseFused(const MeritMap &merits, const std::vector<float> &templ, double weight,
+    double selfMerit, double colorFloor);
+
 // The merit of windows of one size at many positions (the particle filter's measurements).
 // One window travels from position to position in the given order; each move either slides
 // it (|dx| h + |dy| w pixel updates, one line in and one out at a time) or rebuilds its
