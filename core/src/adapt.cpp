@@ -45,6 +45,31 @@ int borderMove(Outside outside, Inside inside, int maxOut, int maxIn, double den
 
 } // namespace
 
+double ringObjectShare(const IndexMap &map, const Box &outer, const Box &inner,
+    const Histogram &target, const Histogram &background)
+{
+    double targetTotal = 0, backgroundTotal = 0;
+    for (std::uint32_t v : target)
+        targetTotal += v;
+    for (std::uint32_t v : background)
+        backgroundTotal += v;
+    const Box ring = intersect(outer, map.region());
+    double sum = 0;
+    long long n = 0;
+    for (int y = ring.y; y < ring.y + ring.height; ++y)
+        for (int x = ring.x; x < ring.x + ring.width; ++x) {
+            if (x >= inner.x && x < inner.x + inner.width && y >= inner.y
+                && y < inner.y + inner.height)
+                continue;
+            const std::uint32_t c = map.at(x, y);
+            const double t = targetTotal > 0 ? target[c] / targetTotal : 0.0;
+            const double b = backgroundTotal > 0 ? background[c] / backgroundTotal : 0.0;
+            sum += t + b > 0 ? t / (t + b) : 0.5;
+            ++n;
+        }
+    return n > 0 ? sum / static_cast<double>(n) : 0.5;
+}
+
 double significantDensity(
     const IndexMap &map, const Box &box, const std::vector<double> &weights, double weightThreshold)
 {

@@ -173,6 +173,15 @@ const Check kChecks[] = {
         [](TrackerParams &p, const TrackerParams &fb) {
             p.templateCue.filter = fb.templateCue.filter;
         }},
+    {"templateCue.colorFloor",
+        [](const TrackerParams &p, PixelFormat) {
+            return inUnit(p.templateCue.colorFloor)
+                ? std::string()
+                : "template colour floor " + num(p.templateCue.colorFloor) + " is outside 0..1";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) {
+            p.templateCue.colorFloor = fb.templateCue.colorFloor;
+        }},
     {"scale.step",
         [](const TrackerParams &p, PixelFormat) {
             return p.scale.step > 1.0 && p.scale.step <= 1.5

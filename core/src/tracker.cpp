@@ -132,14 +132,6 @@ PatchGeometry Tracker::patchAt(double centerX, double centerY, double scale) con
     return g;
 }
 
-double Tracker::fuse(double templateScore, double colorConfidence) const
-{
-    if (!params_.templateCue.enabled)
-        return colorConfidence;
-    const double w = params_.templateCue.weight;
-    return w * templateScore + (1.0 - w) * colorConfidence;
-}
-
 void Tracker::setBoxFromState(const Box &bounds)
 {
     const int w = std::clamp(static_cast<int>(std::lround(sizeW_)), 1, bounds.width);
@@ -183,10 +175,9 @@ Box Tracker::coarseCandidate(const ImageView &image, int radius, int step)
 
 bool Tracker::colorAgreesWithScale(const ImageView &image, double factor)
 {
-    // The template alone lets a flat object's box creep outwards; the colours decide too: the
-    // ring a larger box adds must be at least half as densely filled with the object's
-    // significant colours as the box, and the ring a smaller box gives up at most half as
-    // densely (section 5's criterion, on the whole ring at once).
+    // The template alone lets a box creep outwards over plain background; the colours decide
+    // too: the ring a larger box adds must look more like the object than like its ring (mean
+    // P(object | colour) at least colorCheck), the ring a smaller box gives up no more so.
     setBoxFromState(image.bounds());
     const Box current = box_;
     const double w = sizeW_ * factor, h = sizeH_ * factor;
@@ -199,16 +190,10 @@ bool Tracker::colorAgreesWithScale(const ImageView &image, double factor)
     if (outer.area() <= inner.area() || inner.empty())
         return false;
     quantizer_->quantize(image, outer, &scaleScratch_);
-    const double threshold = params_.adapt.weightThreshold;
-    const double outerCount
-        = significantDensity(scaleScratch_, outer, *model_.weights, threshold) * outer.area();
-    const double innerCount
-        = significantDensity(scaleScratch_, inner, *model_.weights, threshold) * inner.area();
-    const double ringDensity = (outerCount - innerCount) / (outer.area() - inner.area());
-    const double boxDensity
-        = (factor > 1.0 ? innerCount / inner.area() : outerCount / outer.area());
+    const double share
+        = ringObjectShare(scaleScratch_, outer, inner, model_.target, model_.background);
     const double r = params_.scale.colorCheck;
-    return factor > 1.0 ? ringDensity >= r * boxDensity : ringDensity <= (1.0 - r) * boxDensity;
+    return factor > 1.0 ? share >= r : share <= r;
 }
 
 Status Tracker::update(const ImageView &image, TrackResult *result)
@@ -269,7 +254,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     double frameWeight = params_.templateCue.weight;
     int bestDx = 0, bestDy = 0;
     std::int64_t bestMerit = 0;
-    double bestTemplate = 0.0, bestScore = 0.0;
+    double bestTemplate = 0.0;
     if (useParticles) {
         if (!particles_) {
             particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
@@ -288,7 +273,6 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             bestTemplate = CorrelationFilter::sampleResponse(response, gridW_, gridH_,
                 bestDx * gridW_ / (patchW_ * scale_), bestDy * gridH_ / (patchH_ * scale_));
         }
-        bestScore = fuse(bestTemplate, bestMerit / self);
     } else {
         exhaustiveMeritMap(scratch_, searchBox, radius, bounds, model_.target, model_.weightsFixed,
             &merits_, searchPool_);
@@ -338,25 +322,15 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
         }
         out.templateWeight = templateOn ? weight : 0.0;
-        bool first = true;
-        for (int dy = r.dyMin; dy <= r.dyMax && !merits.empty(); ++dy)
-            for (int dx = r.dxMin; dx <= r.dxMax; ++dx) {
-                const std::int64_t merit = merits.at(dx, dy);
-                const double t = templ[static_cast<std::size_t>(dy - r.dyMin) * merits.columns()
-                    + (dx - r.dxMin)];
-                const double score
-                    = templateOn ? weight * t + (1.0 - weight) * (merit / self) : merit / self;
-                // Ties: as beatsBest, the smaller displacement, then dy, then dx.
-                if (first || score > bestScore
-                    || (score == bestScore && beatsBest(0, dx, dy, 0, bestDx, bestDy))) {
-                    first = false;
-                    bestScore = score;
-                    bestDx = dx;
-                    bestDy = dy;
-                    bestMerit = merit;
-                    bestTemplate = t;
-                }
-            }
+        if (!merits.empty()) {
+            static const std::vector<float> colorOnly;
+            const FusedChoice best = chooseFused(merits, templateOn ? templ : colorOnly, weight,
+                self, params_.templateCue.colorFloor);
+            bestDx = best.dx;
+            bestDy = best.dy;
+            bestMerit = best.merit;
+            bestTemplate = best.templateValue;
+        }
         // Search boxes of the lost sweep are not where the box is: express the result as a move
         // of the box.
         bestDx += searchBox.x - box_.x;
@@ -414,7 +388,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             if (templateOn && params_.scale.enabled) {
                 // Scale: the template's peak at one step smaller and larger than now.
                 const double steps[3] = {1.0 / params_.scale.step, 1.0, params_.scale.step};
-                double bestPeak = -1e300;
+                double bestPeak = -1e300, stayPeak = 0.0;
                 double chosen = 1.0;
                 for (double s : steps) {
                     FeatureMap features;
@@ -434,6 +408,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                     double peak = *std::max_element(response.begin(), response.end());
                     if (s != 1.0)
                         peak *= params_.scale.penalty;
+                    else
+                        stayPeak = peak;
                     if (peak > bestPeak) {
                         bestPeak = peak;
                         chosen = s;
@@ -443,7 +419,9 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 const double maxW = sizeW_ * chosen, maxH = sizeH_ * chosen;
                 if (chosen != 1.0 && minSide >= params_.scale.minSize && maxW <= width_
                     && maxH <= height_
-                    && (params_.scale.colorCheck <= 0.0 || colorAgreesWithScale(image, chosen))) {
+                    && (params_.scale.colorCheck <= 0.0
+                        || bestPeak * params_.scale.penalty > stayPeak // clear enough alone
+                        || colorAgreesWithScale(image, chosen))) {
                     scale_ *= chosen;
                     sizeW_ *= chosen;
                     sizeH_ *= chosen;

@@ -185,7 +185,8 @@ TEST(MultiTracker, DropsTargetsLostTooLong)
     ASSERT_EQ(events.size(), 2u);
     EXPECT_EQ(events[0], TargetEvent::Lost);
     EXPECT_EQ(events[1], TargetEvent::Dropped);
-    EXPECT_EQ(dropFrame, 2 + 4); // lost after 3 low frames, dropped after 4 more
+    // Lost on the lostAfterFrames-th low frame, dropped 4 frames later.
+    EXPECT_EQ(dropFrame, params.lostAfterFrames - 1 + 4);
     EXPECT_EQ(mt.size(), 0u);
 }
 

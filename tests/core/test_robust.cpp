@@ -255,6 +255,68 @@ TEST(Adapt, HandComputedBorders)
     EXPECT_EQ(adaptBorders(map, Box{0, 0, 4, 4}, w, p, view.bounds()), (Box{0, 0, 4, 4}));
 }
 
+TEST(Scale, RingObjectShareHandComputed)
+{
+    // 6x4 grey image, k = 8: value 200 (the object's colour) in columns 0..2, 50 (the ring's) in
+    // columns 3..5.
+    std::vector<std::uint8_t> img(6 * 4, 50);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 3; ++x)
+            img[static_cast<std::size_t>(y) * 6 + x] = 200;
+    const ImageView view = ImageView::packed(PixelFormat::GRAY8, img.data(), 6, 6, 4);
+    ColorQuantizer q(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+    IndexMap map;
+    q.quantize(view, view.bounds(), &map);
+    // H_T: 3 of colour 200, 1 of colour 50 (p_T = 3/4, 1/4); H_B: 1 of 200, 3 of 50.
+    Histogram target(256, 0), background(256, 0);
+    target[200] = 3;
+    target[50] = 1;
+    background[200] = 1;
+    background[50] = 3;
+    // P(object | 200) = (3/4) / (3/4 + 1/4) = 3/4; P(object | 50) = 1/4.
+    const Box whole{0, 0, 6, 4};
+    // Ring: the right half (12 pixels of colour 50).
+    EXPECT_DOUBLE_EQ(ringObjectShare(map, whole, Box{0, 0, 3, 4}, target, background), 0.25);
+    // Ring: the left half (colour 200).
+    EXPECT_DOUBLE_EQ(ringObjectShare(map, whole, Box{3, 0, 3, 4}, target, background), 0.75);
+    // Ring: columns 2 and 3 of rows 0..3 minus nothing else: box 2..3, inner empty of it.
+    EXPECT_DOUBLE_EQ(
+        ringObjectShare(map, Box{2, 0, 2, 4}, Box{0, 0, 0, 0}, target, background), 0.5);
+    // A colour neither histogram holds counts 1/2; an empty ring gives 1/2.
+    Histogram none(256, 0);
+    EXPECT_DOUBLE_EQ(ringObjectShare(map, whole, Box{0, 0, 3, 4}, none, none), 0.5);
+    EXPECT_DOUBLE_EQ(ringObjectShare(map, whole, whole, target, background), 0.5);
+}
+
+TEST(Scale, ColourCheckKeepsAPlainObjectsSizeAndFollowsGrowth)
+{
+    // A target of constant size on textured ground: with the colour check the box keeps its
+    // size within 10 %; without it, nothing stops the template's creep. A growing target is
+    // still followed with the check on.
+    synth::SequenceSpec still = synth::defaultScene(360, 288, 90, 1, 101);
+    TrackerParams on;
+    TrackerParams off;
+    off.scale.colorCheck = 0.0;
+    const RunStats keep = track(still, on);
+    const Box first = synth::SequenceGenerator(still).truth(0, 0);
+    for (const TrackResult &r : keep.results) {
+        EXPECT_LE(r.box.area(), first.area() * 1.1 * 1.1);
+        EXPECT_GE(r.box.area(), first.area() / (1.1 * 1.1));
+    }
+    const RunStats creep = track(still, off);
+    EXPECT_GT(keep.meanIou, creep.meanIou);
+
+    synth::SequenceSpec grow = synth::defaultScene(360, 288, 90, 1, 103);
+    grow.targets[0].growthX = 1.8;
+    grow.targets[0].growthY = 1.8;
+    grow.targets[0].vx = 0.5;
+    grow.targets[0].vy = 0.3;
+    const RunStats follow = track(grow, on);
+    const Box start = synth::SequenceGenerator(grow).truth(0, 0);
+    EXPECT_GT(follow.results.back().box.area(), start.area() * 1.5);
+    EXPECT_GT(follow.meanIou, 0.6);
+}
+
 TEST(Lost, OccludedTwentyFramesThenBackElsewhere)
 {
     synth::SequenceSpec s = synth::defaultScene(360, 288, 90, 1, 5);

@@ -108,6 +108,8 @@ cht::TrackerParams makeParams(FuzzedDataProvider *in)
     p.lostThreshold = in->ConsumeFloatingPointInRange(-0.5, 1.5);
     p.lostAfterFrames = in->ConsumeIntegralInRange(0, 5);
     p.reacquireThreshold = in->ConsumeFloatingPointInRange(-0.5, 1.5);
+    p.scale.colorCheck = in->ConsumeFloatingPointInRange(-0.5, 1.5);
+    p.templateCue.colorFloor = in->ConsumeFloatingPointInRange(-0.5, 1.5);
     return p;
 }
 

@@ -208,7 +208,9 @@ TEST_P(HalfSize, LandsWithinACoupleOfPixelsOfFullSize)
     // covers the same motion). At half size each tracker pixel is two video pixels and box edges
     // round to them; the full-size tracker itself wobbles about two pixels around the truth
     // (its coarse-to-fine search). So: both stay within 5 pixels of the truth's centre, and the
-    // half-size centre is on average within 3 pixels of the full-size one (6 at worst).
+    // half-size centre is on average within 3 pixels of the full-size one (7 at worst: the scale
+    // step's colour check reads the ring at half the resolution, so the two may take a size
+    // step on different frames; without the check the worst is below 6).
     cht::synth::SequenceGenerator gen(cht::synth::defaultScene(640, 480, 40, 1, 11));
     const auto full = trackCentres(gen, GetParam(), "search-radius=24");
     const auto half = trackCentres(gen, GetParam(), "search-radius=12 tracker-width=320");
@@ -224,7 +226,7 @@ TEST_P(HalfSize, LandsWithinACoupleOfPixelsOfFullSize)
         sum += d;
     }
     EXPECT_LE(sum / full.size(), 3.0);
-    EXPECT_LE(worst, 6.0);
+    EXPECT_LE(worst, 7.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, HalfSize,

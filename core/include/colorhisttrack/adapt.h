@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "colorhisttrack/histogram.h"
 #include "colorhisttrack/quantize.h"
 #include "colorhisttrack/tracker.h"
 
@@ -22,6 +23,13 @@ namespace cht
 // larger); 0 uses the current box's.
 Box adaptBorders(const IndexMap &map, const Box &box, const std::vector<double> &weights,
     const AdaptParams &params, const Box &bounds, double referenceDensity = 0.0);
+
+// The mean over the pixels of `outer` outside `inner` of P(object | colour) = p_T / (p_T + p_B),
+// p_T and p_B the colour's shares of `target` (H_T) and `background` (H_B); a colour that
+// neither holds counts 1/2. `inner` need not lie inside `outer`; map must cover `outer`. An empty
+// ring gives 1/2.
+double ringObjectShare(const IndexMap &map, const Box &outer, const Box &inner,
+    const Histogram &target, const Histogram &background);
 
 // The share of significant pixels in `box` (map must cover it).
 double significantDensity(const IndexMap &map, const Box &box, const std::vector<double> &weights,

@@ -151,11 +151,14 @@ struct TemplateParams {
     // Per frame, each cue's share follows how clearly it picks a place (its peak above its mean
     // over the search area); `weight` is the share at equal clarity.
     bool adaptiveWeight = true;
+    // Colour floor: no place whose colour merit is below this share of the best merit in the
+    // search area is chosen, whatever the template says there (0 = off).
+    double colorFloor = 0.5;
 
     auto tie() const
     {
-        return std::tie(
-            enabled, weight, learningRate, cell, padding, patchArea, filter, adaptiveWeight);
+        return std::tie(enabled, weight, learningRate, cell, padding, patchArea, filter,
+            adaptiveWeight, colorFloor);
     }
 };
 CHT_TIED_EQUALITY(TemplateParams);
@@ -167,10 +170,12 @@ struct ScaleParams {
     double step = 1.03; // ratio between neighbouring scales
     double penalty = 0.98; // a scale change must beat staying by this factor
     int minSize = 6; // smallest width or height, pixels
-    // The colours must agree with a change: the ring a larger box adds holds the object's
-    // significant colours at least colorCheck times as densely as the box, the ring a smaller
-    // box drops at most 1 - colorCheck times. 0 = the template decides alone.
-    double colorCheck = 0.0;
+    // The colours must agree with a change: over the ring a larger box adds, the mean share of
+    // the object, P(object | colour) = p_T / (p_T + p_B) from the model's normalised H_T and
+    // H_B, is at least colorCheck; over the ring a smaller box drops, at most colorCheck. A
+    // change the colours refuse is still made when the template prefers it by the penalty
+    // twice over (response * penalty^2 above staying's). 0 = the template decides alone.
+    double colorCheck = 0.5;
 
     auto tie() const { return std::tie(enabled, step, penalty, minSize, colorCheck); }
 };
@@ -201,7 +206,7 @@ struct TrackerParams {
     // reaches reacquireThreshold. lostThreshold = 0 turns this off. lostThreshold must not
     // exceed reacquireThreshold.
     double lostThreshold = 0.35;
-    int lostAfterFrames = 3;
+    int lostAfterFrames = 2;
     double reacquireThreshold = 0.5;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.

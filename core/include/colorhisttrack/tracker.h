@@ -101,9 +101,6 @@ public:
 private:
     void learn(const ImageView &image, double colorRate, double templateRate);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
-    // Fused score of a box position: the template response (sampled from `response`, the
-    // filter's answer to the patch around the previous centre) and the colour confidence.
-    double fuse(double templateScore, double colorConfidence) const;
     void setBoxFromState(const Box &bounds);
     // The best window of a coarse colour search of `radius` around the box, every step-th pixel.
     Box coarseCandidate(const ImageView &image, int radius, int step);
