@@ -294,12 +294,34 @@ std::vector<PropertyRow> buildTable()
         doubleRow("template-learning-rate", "Template learning rate",
             "template: share of each frame in the blended correlation filter (0..1]",
             CHT_FIELD(params.templateCue.learningRate), 0.0001, 1.0),
+        doubleRow("template-color-floor", "Template colour floor",
+            "template: a place whose colour merit is below this share of the best merit in the "
+            "search area is never chosen, whatever the template says there (0..1; 0 = off)",
+            CHT_FIELD(params.templateCue.colorFloor), 0.0, 1.0),
+        doubleRow("template-padding", "Template padding",
+            "template: context around the target in the correlation patch, as a share of "
+            "(w + h) / 2 added to each dimension (0..4)",
+            CHT_FIELD(params.templateCue.padding), 0.0, 4.0),
+        intRow("template-patch-area", "Template patch area",
+            "template: area in pixels of the resampled correlation patch (larger: finer and "
+            "slower); the grid is the nearest power of two per axis",
+            CHT_FIELD(params.templateCue.patchArea), 32 * 32, 512 * 512),
         boolRow("scale", "Scale estimation",
             "template: follow the target's size with the correlation response at one scale "
             "step smaller and larger each frame",
             CHT_FIELD(params.scale.enabled)),
         doubleRow("scale-step", "Scale step", "scale: ratio between the scales tried each frame",
             CHT_FIELD(params.scale.step), 1.001, 1.5),
+        doubleRow("scale-penalty", "Scale penalty",
+            "scale: a smaller or larger scale's response is multiplied by this before it is "
+            "compared with staying (0..1]; lower keeps the size steadier",
+            CHT_FIELD(params.scale.penalty), 0.01, 1.0),
+        doubleRow("scale-color-check", "Scale colour check",
+            "scale: a size change must also agree with the colours: the mean P(object | colour) "
+            "over the ring a larger box adds is at least this, over the ring a smaller box drops "
+            "at most this (unless the template prefers the change by the penalty twice over); "
+            "0 = the template decides alone",
+            CHT_FIELD(params.scale.colorCheck), 0.0, 1.0),
         boolRow("fingerprint-meta", "Fingerprint meta",
             "Attach each target's colour weights as GstChtFingerprintMeta (for weightoverlay; "
             "shared, not copied)",
