@@ -78,6 +78,15 @@ TEST(Params, ValidationNamesTheValue)
     p = {};
     p.weights.gaussSigma = NAN;
     EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "gauss sigma"));
+    p = {};
+    p.templateCue.colorFloor = -0.25;
+    const auto floor = checkParams(p, PixelFormat::RGB);
+    ASSERT_EQ(floor.size(), 1u);
+    EXPECT_EQ(floor[0].field, "templateCue.colorFloor");
+    EXPECT_NE(floor[0].message.find("-0.25"), std::string::npos) << floor[0].message;
+    p = {};
+    p.scale.colorCheck = 1.5;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "scale colour check"));
 }
 
 // Defect: one bad setting reset all the others. color-bits=8 is invalid on RGB (24-bit
