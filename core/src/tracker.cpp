@@ -300,8 +300,6 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 vs.push_back(dy * cellY);
             CorrelationFilter::sampleResponseGrid(
                 response, gridW_, gridH_, us, vs, reachU, reachV, &templ);
-        } else {
-            templ.assign(merits.values.size(), 0.0f);
         }
         double &weight = frameWeight;
         if (templateOn && params_.templateCue.adaptiveWeight && !merits.empty()) {
