@@ -3,6 +3,7 @@
 #include "colorhisttrack/tracker.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 
@@ -440,8 +441,13 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 sizeW_ = box_.width;
                 sizeH_ = box_.height;
             }
-            lastGoodX_ = centerX_;
-            lastGoodY_ = centerY_;
+            // The last seen place, where a lost target is put back, is the last frame sure
+            // enough to have regained it: a frame between the two thresholds may already sit
+            // on whatever took the box.
+            if (out.confidence >= params_.reacquireThreshold) {
+                lastGoodX_ = centerX_;
+                lastGoodY_ = centerY_;
+            }
             // The typical score is the mean of the first box's and the tracked frames' scores
             // for the first 20 frames, then follows them slowly.
             constexpr double kTypicalRate = 0.05;

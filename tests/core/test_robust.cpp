@@ -344,6 +344,67 @@ TEST(Lost, OccludedTwentyFramesThenBackElsewhere)
             << n;
 }
 
+// A 160x120 textured frame with, if `parts` says so, a 20x20 target at (x, 50): a red top half
+// (parts & 1) and a blue bottom half (parts & 2).
+std::vector<std::uint8_t> halvesFrame(int x, int parts)
+{
+    std::vector<std::uint8_t> f(160 * 120 * 3);
+    for (int y = 0; y < 120; ++y)
+        for (int i = 0; i < 160; ++i) {
+            const int v = 90 + static_cast<int>((i * 7 + y * 13 + (i * y) % 17) % 40);
+            for (int c = 0; c < 3; ++c)
+                f[(static_cast<std::size_t>(y) * 160 + i) * 3 + c] = static_cast<std::uint8_t>(v);
+        }
+    for (int y = 50; y < 70; ++y)
+        for (int i = x; i < x + 20; ++i) {
+            const bool top = y < 60;
+            if (!(parts & (top ? 1 : 2)))
+                continue;
+            std::uint8_t *p = &f[(static_cast<std::size_t>(y) * 160 + i) * 3];
+            p[0] = top ? 220 : 30;
+            p[1] = 30;
+            p[2] = top ? 30 : 220;
+        }
+    return f;
+}
+
+TEST(Lost, PutBackWhereItWasLastSureEnoughToRegain)
+{
+    // Six frames of the whole target at x = 60; one frame where only its red half shows, 8 px
+    // to the right (the box follows it, with a confidence between lost-threshold and
+    // reacquire-threshold); then it is gone. Lost, the box goes back to x = 60, the last frame
+    // sure enough to have regained it, not to the doubtful frame's x = 68.
+    TrackerParams p;
+    p.searchRadius = 16;
+    Tracker t(p);
+    auto view = [](const std::vector<std::uint8_t> &f) {
+        return ImageView::packed(PixelFormat::RGB, f.data(), 160 * 3, 160, 120);
+    };
+    const auto whole = halvesFrame(60, 3);
+    ASSERT_TRUE(t.init(view(whole), Box{60, 50, 20, 20}));
+    TrackResult r;
+    for (int n = 0; n < 5; ++n)
+        ASSERT_TRUE(t.update(view(whole), &r));
+    EXPECT_EQ(r.box.x, 60);
+    const auto half = halvesFrame(68, 1);
+    ASSERT_TRUE(t.update(view(half), &r));
+    EXPECT_GE(r.box.x, 66);
+    ASSERT_GE(r.confidence, p.lostThreshold);
+    ASSERT_LT(r.confidence, p.reacquireThreshold);
+    const auto gone = halvesFrame(0, 0);
+    int lostAt = -1;
+    for (int n = 0; n < 4; ++n) {
+        ASSERT_TRUE(t.update(view(gone), &r));
+        if (r.event == TargetEvent::Lost)
+            lostAt = n;
+        if (lostAt >= 0) {
+            EXPECT_EQ(r.state, TargetState::Lost);
+            EXPECT_EQ(r.box, (Box{60, 50, 20, 20})) << n;
+        }
+    }
+    EXPECT_EQ(lostAt, p.lostAfterFrames - 1);
+}
+
 TEST(Lost, SmallTargetFoundFarAwayByTheCoarseSearch)
 {
     // A 12x16 target hidden for 15 frames reappears about 90 px from where it vanished, far
