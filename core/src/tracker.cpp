@@ -3,7 +3,6 @@
 #include "colorhisttrack/tracker.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <string>
 
