@@ -523,6 +523,9 @@ bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f)
     const mav::Result r = handleCommand(self, c, sendInfo, sendStatusNow);
     GST_INFO_OBJECT(
         self, "command %u from %u/%u: %s", c.command, f.systemId, f.componentId, resultName(r));
+    // The application hears of the command before the ground station hears the answer, so a
+    // sender that has its ack can rely on the bus message being there.
+    postCommandMessage(self, f, c, r);
     mav::CommandAck ack;
     ack.command = c.command;
     ack.result = r;
@@ -533,7 +536,6 @@ bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f)
         sendCameraInformation(self);
     if (sendStatusNow)
         sendStatus(self);
-    postCommandMessage(self, f, c, r);
     return true;
 }
 
