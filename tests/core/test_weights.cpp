@@ -134,6 +134,48 @@ TEST(Weights, EachBranchOfEquationSeven)
     EXPECT_NEAR(w[p2(2, 2, 3)], std::min(20.0, 3 * (1 + 4 * g1 + 8 * g2 + 4 * g3)), 1e-12);
 }
 
+// Distractors (DAT's point, Possegger et al. 2015) are already in the paper's counts: a look-alike
+// inside the ring b puts its pixels into H_B, so a colour it shares with the target drops from
+// w1 or w2 (up to w_max) to w3 = H_T / H_B <= 1, while the colours that tell the two apart keep
+// theirs. One beyond b changes nothing, and the search (m = b) cannot reach it either.
+TEST(Weights, ALookAlikeInTheRingLosesTheColoursItShares)
+{
+    // 16x3 grey image of background 100, k = 8 so that the index is the value itself. The
+    // target is the 2x1 box at (2,1): a shirt of 200 and trousers of 50.
+    auto weightsWith = [](int lookAlikeX) {
+        std::vector<std::uint8_t> img(16 * 3, 100);
+        img[16 + 2] = 200;
+        img[16 + 3] = 50;
+        if (lookAlikeX >= 0) { // the same shirt, other trousers
+            img[16 + lookAlikeX] = 200;
+            img[16 + lookAlikeX + 1] = 150;
+        }
+        const ImageView view = ImageView::packed(PixelFormat::GRAY8, img.data(), 16, 16, 3);
+        ColorQuantizer q(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+        IndexMap map;
+        q.quantize(view, view.bounds(), &map);
+        const ModelHistograms h
+            = computeModelHistograms(map, Box{2, 1, 2, 1}, 4, view.bounds(), 256);
+        return computeWeights(h.target, h.background, 8, 1, WeightParams{20.0, 1.0});
+    };
+    // Alone: both colours have H_T = 1, H_B = 0 and no background next to them (e1 = {1, 2}).
+    const double alone = 1 + 2 * g1;
+    const auto w = weightsWith(-1);
+    EXPECT_NEAR(w[200], alone, 1e-12);
+    EXPECT_NEAR(w[50], alone, 1e-12);
+    EXPECT_DOUBLE_EQ(w[100], 0.0);
+    // The look-alike at x = 6..7 lies in the ring (x < 2 + 2 + 4): the shared shirt falls to
+    // w3 = 1 / 1, the trousers that differ keep their weight.
+    const auto near = weightsWith(6);
+    EXPECT_DOUBLE_EQ(near[200], 1.0);
+    EXPECT_NEAR(near[50], alone, 1e-12);
+    EXPECT_DOUBLE_EQ(near[150], 0.0) << "not the target's colour";
+    // At x = 12..13 it is beyond the ring: nothing changes.
+    const auto far = weightsWith(12);
+    EXPECT_NEAR(far[200], alone, 1e-12);
+    EXPECT_NEAR(far[50], alone, 1e-12);
+}
+
 TEST(Weights, SigmaWidensTheNeighbourhood)
 {
     Histogram t(64, 0), b(64, 0);
