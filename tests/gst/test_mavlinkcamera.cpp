@@ -336,7 +336,8 @@ TEST(MavlinkCamera, AnswersCameraInformationAndRefusesBadCommands)
     guint count = 9;
     g_object_get(f.tracker, "target-count", &count, nullptr);
     EXPECT_EQ(count, 0u) << "nothing refused reached colorhisttrack";
-    // Each command handled is an element message for the application.
+    // Each command handled is an element message for the application, posted before its ack is
+    // sent: with every ack in hand, every message is already on the bus (no waiting here).
     std::vector<std::string> results;
     for (GstMessage *m : bus.drain()) {
         const GstStructure *st = gst_message_get_structure(m);
