@@ -185,6 +185,19 @@ std::vector<PropertyRow> buildTable()
         intRow("search-radius", "Search radius m",
             "Largest motion per frame searched, pixels each way (the paper's m)",
             CHT_FIELD(params.searchRadius), 0, 4096),
+        intRow("local-radius", "Local search radius",
+            "While a target is tracked confidently, search only this many pixels each way (plus "
+            "local-speed-factor times its speed) around the place its motion predicts, widening "
+            "to search-radius when the best place lies on that area's edge or the last frame "
+            "was unsure; 0 = always search-radius around the last box",
+            CHT_FIELD(params.local.radius), 0, 4096),
+        doubleRow("local-speed-factor", "Local search speed factor",
+            "Pixels added to local-radius per pixel per frame of the target's smoothed speed",
+            CHT_FIELD(params.local.speedFactor), 0.0, 100.0),
+        doubleRow("local-widen-below", "Local search confidence",
+            "Confidence (0..1) under which the next frame searches the whole search-radius "
+            "around the last box instead of the local area",
+            CHT_FIELD(params.local.widenBelow), 0.0, 1.0),
         intRow("background-border", "Background border b",
             "Width of the background ring around a target, pixels (the paper's b); "
             "-1 = the search radius",
@@ -240,6 +253,11 @@ std::vector<PropertyRow> buildTable()
         uintRow("max-lost-frames", "Max lost frames",
             "Frames a target may stay lost before it is dropped; 0 = never",
             CHT_FIELD(params.maxLostFrames), 0, G_MAXINT),
+        doubleRow("exclusion-iou", "Exclusion overlap",
+            "Two tracked targets whose boxes overlap by at least this IoU (0..1) may not both "
+            "keep them: the less confident one is lost (no box, searched for as a lost target) "
+            "until it is found again apart; 0 = off",
+            CHT_FIELD(params.exclusionIou), 0.0, 1.0),
         uintRow("particles", "Particles", "Particles per target (method=particle or auto)",
             CHT_FIELD(params.particle.count), 1, 100000),
         doubleRow("motion-noise", "Motion noise",
@@ -306,12 +324,20 @@ std::vector<PropertyRow> buildTable()
             "template: area in pixels of the resampled correlation patch (larger: finer and "
             "slower); the grid is the nearest power of two per axis",
             CHT_FIELD(params.templateCue.patchArea), 32 * 32, 512 * 512),
+        doubleRow("template-max-upsample", "Template upsampling limit",
+            "template: a small target's patch is enlarged at most this many times per axis to "
+            "reach template-patch-area (its grid is coarser and cheaper instead); 0 = no limit",
+            CHT_FIELD(params.templateCue.maxUpsample), 0.0, 64.0),
         boolRow("scale", "Scale estimation",
             "template: follow the target's size with the correlation response at one scale "
             "step smaller and larger each frame",
             CHT_FIELD(params.scale.enabled)),
         doubleRow("scale-step", "Scale step", "scale: ratio between the scales tried each frame",
             CHT_FIELD(params.scale.step), 1.001, 1.5),
+        intRow("scale-interval", "Scale interval",
+            "scale: frames between scale estimates while the size holds (after a change the "
+            "next frame estimates again); 1 = every frame",
+            CHT_FIELD(params.scale.interval), 1, 1000),
         doubleRow("scale-penalty", "Scale penalty",
             "scale: a smaller or larger scale's response is multiplied by this before it is "
             "compared with staying (0..1]; lower keeps the size steadier",

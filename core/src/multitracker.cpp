@@ -193,6 +193,66 @@ void MultiTracker::track(Target &t, const ImageView &image, TargetReport &r) con
     }
 }
 
+bool MultiTracker::makeFrameMap(const ImageView &image)
+{
+    if (targets_.size() < 2)
+        return false;
+    // The pixels each target would quantise: its search area of radius m and its ring.
+    const int reach = std::max(params_.searchRadius, params_.effectiveBorder());
+    const Box bounds = image.bounds();
+    long long own = 0;
+    for (const auto &t : targets_)
+        if (!t->needsInit && !t->fresh)
+            own += intersect(expand(t->tracker.box(), reach), bounds).area();
+    if (own <= bounds.area())
+        return false;
+    if (!quantizer_ || quantizer_->format() != image.format
+        || quantizer_->colorBits() != params_.colorBits
+        || quantizer_->space() != params_.colorSpace) {
+        quantizer_.reset();
+        if (!ColorQuantizer::validate(image.format, params_.colorBits, params_.colorSpace))
+            return false; // each tracker reports the problem itself
+        quantizer_
+            = std::make_unique<ColorQuantizer>(image.format, params_.colorBits, params_.colorSpace);
+    }
+    frameMap_.make(image, *quantizer_);
+    return true;
+}
+
+void MultiTracker::exclude(std::vector<TargetReport> &reports, const std::vector<bool> &started)
+{
+    // Most confident first: each target keeps its place unless a more confident one already
+    // holds it. Ties: the smaller id (older target) keeps it.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < reports.size(); ++i)
+        if (reports[i].ok && reports[i].state == TargetState::Tracking && !reports[i].skipped
+            && reports[i].event != TargetEvent::Dropped)
+            order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return reports[a].confidence > reports[b].confidence;
+    });
+    std::vector<std::size_t> kept;
+    for (std::size_t i : order) {
+        const bool taken = std::any_of(kept.begin(), kept.end(), [&](std::size_t k) {
+            return overlap(reports[k].box, reports[i].box) >= params_.exclusionIou;
+        });
+        if (!taken) {
+            kept.push_back(i);
+            continue;
+        }
+        Target &t = *targets_[i];
+        if (started[i])
+            continue; // a start (or relearn) this frame is the user's word: it stays
+        t.tracker.markLost();
+        TargetReport &r = reports[i];
+        r.event = r.event == TargetEvent::Reacquired ? TargetEvent::None : TargetEvent::Lost;
+        r.state = TargetState::Lost;
+        r.box = t.tracker.box();
+        r.lostFrames = t.tracker.lostFrames();
+        t.last = r;
+    }
+}
+
 std::vector<TargetReport> MultiTracker::update(const ImageView &image)
 {
     const auto start = clock_();
@@ -203,6 +263,9 @@ std::vector<TargetReport> MultiTracker::update(const ImageView &image)
     std::sort(order.begin(), order.end(),
         [this](std::size_t a, std::size_t b) { return targets_[a]->ticket < targets_[b]->ticket; });
     const bool budgeted = budget_.count() > 0;
+    std::vector<bool> started(targets_.size());
+    for (std::size_t i = 0; i < targets_.size(); ++i)
+        started[i] = targets_[i]->fresh || targets_[i]->needsInit;
     // One target: the pool splits its search instead (the same result, sooner).
     const bool lendPool = targets_.size() == 1 && pool_->size() > 1;
     auto step = [&](std::size_t k) {
@@ -232,8 +295,17 @@ std::vector<TargetReport> MultiTracker::update(const ImageView &image)
         step(0);
         targets_[0]->tracker.setSearchPool(nullptr);
     } else {
+        const bool shared = makeFrameMap(image);
+        if (shared)
+            for (auto &t : targets_)
+                t->tracker.setFrameMap(&frameMap_);
         pool_->parallelFor(order.size(), step);
+        if (shared)
+            for (auto &t : targets_)
+                t->tracker.setFrameMap(nullptr);
     }
+    if (params_.exclusionIou > 0.0)
+        exclude(reports, started);
     FrameBudget frame;
     for (std::size_t i : order) {
         if (reports[i].skipped) {

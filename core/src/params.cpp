@@ -54,6 +54,31 @@ const Check kChecks[] = {
                 : "search radius m = " + std::to_string(p.searchRadius) + " is negative";
         },
         [](TrackerParams &p, const TrackerParams &fb) { p.searchRadius = fb.searchRadius; }},
+    {"local.radius",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.local.radius >= 0
+                ? std::string()
+                : "local search radius " + std::to_string(p.local.radius) + " is negative";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.local.radius = fb.local.radius; }},
+    {"local.speedFactor",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.local.speedFactor >= 0.0 && p.local.speedFactor <= 100.0
+                ? std::string()
+                : "local search speed factor " + num(p.local.speedFactor) + " is outside 0..100";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) {
+            p.local.speedFactor = fb.local.speedFactor;
+        }},
+    {"local.widenBelow",
+        [](const TrackerParams &p, PixelFormat) {
+            return inUnit(p.local.widenBelow)
+                ? std::string()
+                : "local search widen-below " + num(p.local.widenBelow) + " is outside 0..1";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) {
+            p.local.widenBelow = fb.local.widenBelow;
+        }},
     {"weights.wMax",
         [](const TrackerParams &p, PixelFormat) {
             return p.weights.wMax > 0.0 && p.weights.wMax <= kMaxWMax
@@ -107,6 +132,13 @@ const Check kChecks[] = {
                 : "max lost frames " + std::to_string(p.maxLostFrames) + " is negative";
         },
         [](TrackerParams &p, const TrackerParams &fb) { p.maxLostFrames = fb.maxLostFrames; }},
+    {"exclusionIou",
+        [](const TrackerParams &p, PixelFormat) {
+            return inUnit(p.exclusionIou)
+                ? std::string()
+                : "exclusion IoU " + num(p.exclusionIou) + " is outside 0..1";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.exclusionIou = fb.exclusionIou; }},
     {"particle.count",
         [](const TrackerParams &p, PixelFormat) {
             return p.particle.count >= 1
@@ -151,6 +183,22 @@ const Check kChecks[] = {
         [](TrackerParams &p, const TrackerParams &fb) {
             p.templateCue.padding = fb.templateCue.padding;
         }},
+    {"templateCue.maxUpsample",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.templateCue.maxUpsample >= 0.0 && p.templateCue.maxUpsample <= 64.0
+                ? std::string()
+                : "template max upsample " + num(p.templateCue.maxUpsample) + " is outside 0..64";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) {
+            p.templateCue.maxUpsample = fb.templateCue.maxUpsample;
+        }},
+    {"scale.interval",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.scale.interval >= 1 && p.scale.interval <= 1000
+                ? std::string()
+                : "scale interval " + std::to_string(p.scale.interval) + " is outside 1..1000";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.scale.interval = fb.scale.interval; }},
     {"templateCue.patchArea",
         [](const TrackerParams &p, PixelFormat) {
             return p.templateCue.patchArea >= 32 * 32 && p.templateCue.patchArea <= 512 * 512
@@ -281,6 +329,7 @@ bool paramsNeedRelearn(const TrackerParams &a, const TrackerParams &b)
         || a.templateCue.cell != b.templateCue.cell
         || a.templateCue.padding != b.templateCue.padding
         || a.templateCue.patchArea != b.templateCue.patchArea
+        || a.templateCue.maxUpsample != b.templateCue.maxUpsample
         || a.templateCue.filter != b.templateCue.filter;
 }
 

@@ -324,4 +324,24 @@ void ColorQuantizer::quantizeSubsampled(
     }
 }
 
+void FrameIndexMap::make(const ImageView &image, const ColorQuantizer &quantizer)
+{
+    quantizer.quantize(image, image.bounds(), &map);
+    frame = image.planes[0];
+    format = quantizer.format();
+    colorBits = quantizer.colorBits();
+    space = quantizer.space();
+}
+
+bool FrameIndexMap::covers(
+    const ImageView &image, const ColorQuantizer &quantizer, const Box &region) const
+{
+    if (frame != image.planes[0] || format != quantizer.format()
+        || colorBits != quantizer.colorBits() || space != quantizer.space())
+        return false;
+    const Box &r = map.region();
+    return region.x >= r.x && region.y >= r.y && region.x + region.width <= r.x + r.width
+        && region.y + region.height <= r.y + r.height;
+}
+
 } // namespace cht

@@ -68,8 +68,8 @@ Status Tracker::init(const ImageView &image, const Box &box)
     centerY_ = box_.y + box_.height / 2.0;
     sizeW_ = box_.width;
     sizeH_ = box_.height;
-    lastGoodX_ = centerX_;
-    lastGoodY_ = centerY_;
+    lastGoodX_ = frameStartGoodX_ = centerX_;
+    lastGoodY_ = frameStartGoodY_ = centerY_;
     state_ = TargetState::Tracking;
     lowFrames_ = 0;
     lostFrames_ = 0;
@@ -77,6 +77,8 @@ Status Tracker::init(const ImageView &image, const Box &box)
     motionFrames_ = 0;
     typicalTemplate_ = 0.0;
     typicalColor_ = 1.0;
+    lastConfidence_ = 1.0;
+    framesSinceScale_ = 0;
     scale_ = 1.0;
     particles_.reset(); // created at the first particle step
     targetShare_.clear();
@@ -88,7 +90,9 @@ Status Tracker::init(const ImageView &image, const Box &box)
     const double pad = tp.padding * (sizeW_ + sizeH_) / 2.0;
     patchW_ = sizeW_ + pad;
     patchH_ = sizeH_ + pad;
-    const double resample = std::sqrt(tp.patchArea / (patchW_ * patchH_));
+    double resample = std::sqrt(tp.patchArea / (patchW_ * patchH_));
+    if (tp.maxUpsample > 0.0)
+        resample = std::min(resample, tp.maxUpsample);
     gridW_ = nearestPowerOfTwo(patchW_ * resample / tp.cell, 8, 64);
     gridH_ = nearestPowerOfTwo(patchH_ * resample / tp.cell, 8, 64);
     filter_ = CorrelationFilter();
@@ -117,6 +121,21 @@ Status Tracker::init(const ImageView &image, const Box &box)
         = significantDensity(scratch_, box_, *model_.weights, params_.adapt.weightThreshold);
     initialized_ = true;
     return Status::ok();
+}
+
+void Tracker::markLost()
+{
+    if (!initialized_ || state_ == TargetState::Lost)
+        return;
+    state_ = TargetState::Lost;
+    // A target regained this frame and lost again at once goes on counting its lost frames.
+    lostFrames_ = frameStartLostFrames_ + 1;
+    lowFrames_ = 0;
+    // Where it was last seen before this frame: this frame's place is the one taken.
+    centerX_ = lastGoodX_ = frameStartGoodX_;
+    centerY_ = lastGoodY_ = frameStartGoodY_;
+    setBoxFromState(Box{0, 0, width_, height_});
+    lastConfidence_ = 0.0;
 }
 
 PatchGeometry Tracker::patchAt(double centerX, double centerY, double scale) const
@@ -189,11 +208,103 @@ bool Tracker::colorAgreesWithScale(const ImageView &image, double factor)
     const Box inner = factor > 1.0 ? current : changed;
     if (outer.area() <= inner.area() || inner.empty())
         return false;
-    quantizer_->quantize(image, outer, &scaleScratch_);
-    const double share
-        = ringObjectShare(scaleScratch_, outer, inner, model_.target, model_.background);
+    const double share = ringObjectShare(
+        indexMap(image, outer, &scaleScratch_), outer, inner, model_.target, model_.background);
     const double r = params_.scale.colorCheck;
     return factor > 1.0 ? share >= r : share <= r;
+}
+
+bool Tracker::localSearchArea(Box *area, int *radius) const
+{
+    const LocalSearchParams &lp = params_.local;
+    const int m = params_.searchRadius;
+    if (lp.radius <= 0 || motionFrames_ < 1 || lastConfidence_ < lp.widenBelow)
+        return false;
+    const double speed = std::hypot(velocityX_, velocityY_);
+    const double wanted = lp.radius + std::ceil(lp.speedFactor * speed);
+    if (wanted >= m)
+        return false;
+    *radius = static_cast<int>(wanted);
+    // The predicted box, kept inside the frame.
+    Box b = box_;
+    b.x = std::clamp(b.x + static_cast<int>(std::lround(velocityX_)), 0, width_ - b.width);
+    b.y = std::clamp(b.y + static_cast<int>(std::lround(velocityY_)), 0, height_ - b.height);
+    *area = b;
+    return true;
+}
+
+const IndexMap &Tracker::indexMap(const ImageView &image, const Box &region, IndexMap *scratch)
+{
+    if (frameMap_ && frameMap_->covers(image, *quantizer_, intersect(region, image.bounds())))
+        return frameMap_->map;
+    quantizer_->quantize(image, region, scratch);
+    return *scratch;
+}
+
+Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &map,
+    const Box &searchBox, int radius, bool templateOn, double self)
+{
+    AreaChoice found;
+    found.weight = params_.templateCue.weight;
+    exhaustiveMeritMap(map, searchBox, radius, image.bounds(), model_.target, model_.weightsFixed,
+        &merits_, searchPool_);
+    const MeritMap &merits = merits_;
+    if (merits.empty())
+        return found;
+    // The template's answer around the patch at the search box's centre.
+    std::vector<float> response;
+    const double patchCx = searchBox.x + searchBox.width / 2.0;
+    const double patchCy = searchBox.y + searchBox.height / 2.0;
+    if (templateOn) {
+        FeatureMap features;
+        extractFeatures(image, patchAt(patchCx, patchCy, scale_), &features);
+        filter_.respond(features, &response);
+    }
+    const double cellX = gridW_ / (patchW_ * scale_);
+    const double cellY = gridH_ / (patchH_ * scale_);
+    const double reachU = gridW_ / 2.0 - 1.0, reachV = gridH_ / 2.0 - 1.0;
+    const DisplacementRange &r = merits.range;
+    // The template's answer at every displacement (0 beyond its patch).
+    std::vector<float> &templ = templ_;
+    if (templateOn) {
+        std::vector<double> us, vs;
+        for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
+            us.push_back(dx * cellX);
+        for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+            vs.push_back(dy * cellY);
+        CorrelationFilter::sampleResponseGrid(
+            response, gridW_, gridH_, us, vs, reachU, reachV, &templ);
+    }
+    double &weight = found.weight;
+    if (templateOn && params_.templateCue.adaptiveWeight) {
+        // Each cue counts by how clearly it picks a place this frame: its peak above its
+        // mean over the search area (equal clarity keeps the set weight).
+        double cMax = 0, cSum = 0, tMax = -1e300, tSum = 0;
+        for (std::size_t i = 0; i < merits.values.size(); ++i) {
+            const double c = merits.values[i] / self;
+            cMax = std::max(cMax, c);
+            cSum += c;
+            tMax = std::max(tMax, static_cast<double>(templ[i]));
+            tSum += templ[i];
+        }
+        const double n = static_cast<double>(merits.values.size());
+        const double pc = std::max(cMax - cSum / n, 0.0);
+        const double pt = std::max(tMax - tSum / n, 0.0);
+        if (pc + pt > 0)
+            weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
+    }
+    static const std::vector<float> colorOnly;
+    const FusedChoice best = chooseFused(
+        merits, templateOn ? templ : colorOnly, weight, self, params_.templateCue.colorFloor);
+    found.dx = best.dx;
+    found.dy = best.dy;
+    found.merit = best.merit;
+    found.templateValue = best.templateValue;
+    // On the edge: at the radius on a side the frame did not cut short.
+    found.onEdge = (best.dx == -radius && r.dxMin == -radius)
+        || (best.dx == radius && r.dxMax == radius) || (best.dy == -radius && r.dyMin == -radius)
+        || (best.dy == radius && r.dyMax == radius);
+    return found;
 }
 
 Status Tracker::update(const ImageView &image, TrackResult *result)
@@ -212,6 +323,9 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     const Box bounds = image.bounds();
     const int m = params_.searchRadius;
     haveCachedFeatures_ = false;
+    frameStartGoodX_ = lastGoodX_;
+    frameStartGoodY_ = lastGoodY_;
+    frameStartLostFrames_ = state_ == TargetState::Lost ? lostFrames_ : 0;
     const bool templateOn = params_.templateCue.enabled && filter_.initialized();
     TrackResult out;
     out.radius = m;
@@ -248,10 +362,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     if (params_.method == SearchMethod::Auto && !useParticles)
         particles_.reset(); // started afresh, at the current box, when motion calms down
     usedParticles_ = useParticles;
-    quantizer_->quantize(image, expand(searchBox, radius), &scratch_);
 
     const double self = model_.selfMerit > 0 ? static_cast<double>(model_.selfMerit) : 1.0;
-    double frameWeight = params_.templateCue.weight;
     int bestDx = 0, bestDy = 0;
     std::int64_t bestMerit = 0;
     double bestTemplate = 0.0;
@@ -260,8 +372,9 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
             particles_->reset(box_);
         }
-        const ParticleFilter::Step step = particles_->step(
-            scratch_, box_, m, bounds, model_.target, model_.weightsFixed, &particleCost_);
+        const ParticleFilter::Step step
+            = particles_->step(indexMap(image, expand(searchBox, radius), &scratch_), box_, m,
+                bounds, model_.target, model_.weightsFixed, &particleCost_);
         bestDx = step.box.x - box_.x;
         bestDy = step.box.y - box_.y;
         bestMerit = step.merit;
@@ -274,63 +387,30 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 bestDx * gridW_ / (patchW_ * scale_), bestDy * gridH_ / (patchH_ * scale_));
         }
     } else {
-        exhaustiveMeritMap(scratch_, searchBox, radius, bounds, model_.target, model_.weightsFixed,
-            &merits_, searchPool_);
-        const MeritMap &merits = merits_;
-        // The template's answer around the patch at the search box's centre.
-        std::vector<float> response;
-        const double patchCx = searchBox.x + searchBox.width / 2.0;
-        const double patchCy = searchBox.y + searchBox.height / 2.0;
-        if (templateOn) {
-            FeatureMap features;
-            extractFeatures(image, patchAt(patchCx, patchCy, scale_), &features);
-            filter_.respond(features, &response);
+        // The local search: centred on the predicted place, sized by the speed, while the
+        // last frame was confident; it widens to the paper's search when its best window lies
+        // on its edge.
+        Box area = searchBox;
+        int areaRadius = radius;
+        const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
+        AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_),
+            area, areaRadius, templateOn, self);
+        if (local && found.onEdge) {
+            found = searchArea(image, indexMap(image, expand(searchBox, radius), &scratch_),
+                searchBox, radius, templateOn, self);
+            out.widened = true;
+        } else if (local) {
+            searchBox = area;
+            out.radius = areaRadius;
         }
-        const double cellX = gridW_ / (patchW_ * scale_);
-        const double cellY = gridH_ / (patchH_ * scale_);
-        const double reachU = gridW_ / 2.0 - 1.0, reachV = gridH_ / 2.0 - 1.0;
-        const DisplacementRange &r = merits.range;
-        // The template's answer at every displacement (0 beyond its patch).
-        std::vector<float> &templ = templ_;
-        if (templateOn && !merits.empty()) {
-            std::vector<double> us, vs;
-            for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
-                us.push_back(dx * cellX);
-            for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
-                vs.push_back(dy * cellY);
-            CorrelationFilter::sampleResponseGrid(
-                response, gridW_, gridH_, us, vs, reachU, reachV, &templ);
-        }
-        double &weight = frameWeight;
-        if (templateOn && params_.templateCue.adaptiveWeight && !merits.empty()) {
-            // Each cue counts by how clearly it picks a place this frame: its peak above its
-            // mean over the search area (equal clarity keeps the set weight).
-            double cMax = 0, cSum = 0, tMax = -1e300, tSum = 0;
-            for (std::size_t i = 0; i < merits.values.size(); ++i) {
-                const double c = merits.values[i] / self;
-                cMax = std::max(cMax, c);
-                cSum += c;
-                tMax = std::max(tMax, static_cast<double>(templ[i]));
-                tSum += templ[i];
-            }
-            const double n = static_cast<double>(merits.values.size());
-            const double pc = std::max(cMax - cSum / n, 0.0);
-            const double pt = std::max(tMax - tSum / n, 0.0);
-            if (pc + pt > 0)
-                weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
-        }
-        out.templateWeight = templateOn ? weight : 0.0;
-        if (!merits.empty()) {
-            static const std::vector<float> colorOnly;
-            const FusedChoice best = chooseFused(merits, templateOn ? templ : colorOnly, weight,
-                self, params_.templateCue.colorFloor);
-            bestDx = best.dx;
-            bestDy = best.dy;
-            bestMerit = best.merit;
-            bestTemplate = best.templateValue;
-        }
-        // Search boxes of the lost sweep are not where the box is: express the result as a move
-        // of the box.
+        out.localSearch = local && !out.widened;
+        bestDx = found.dx;
+        bestDy = found.dy;
+        bestMerit = found.merit;
+        bestTemplate = found.templateValue;
+        out.templateWeight = templateOn ? found.weight : 0.0;
+        // Search boxes of the lost sweep and of the local search are not where the box is:
+        // express the result as a move of the box.
         bestDx += searchBox.x - box_.x;
         bestDy += searchBox.y - box_.y;
     }
@@ -383,7 +463,11 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             }
         } else {
             lowFrames_ = 0;
-            if (templateOn && params_.scale.enabled) {
+            const bool scaleNow
+                = params_.scale.interval <= 1 || framesSinceScale_ + 1 >= params_.scale.interval;
+            ++framesSinceScale_;
+            if (templateOn && params_.scale.enabled && scaleNow) {
+                framesSinceScale_ = 0;
                 // Scale: the template's peak at one step smaller and larger than now.
                 const double steps[3] = {1.0 / params_.scale.step, 1.0, params_.scale.step};
                 double bestPeak = -1e300, stayPeak = 0.0;
@@ -420,6 +504,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                     && (params_.scale.colorCheck <= 0.0
                         || bestPeak * params_.scale.penalty > stayPeak // clear enough alone
                         || colorAgreesWithScale(image, chosen))) {
+                    // A size that changes is estimated again next frame.
+                    framesSinceScale_ = params_.scale.interval;
                     scale_ *= chosen;
                     sizeW_ *= chosen;
                     sizeH_ *= chosen;
@@ -430,6 +516,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             if (learnNow && params_.adapt.enabled) {
                 // Section 5: the borders follow the significant colours of the new frame,
                 // judged by the weights learned on the last one.
+                // (Its own map: the borders may move as far as the map reaches.)
                 quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
                 box_ = adaptBorders(
                     scratch_, box_, *model_.weights, params_.adapt, bounds, adaptDensity_);
@@ -468,6 +555,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     out.dx = bestDx;
     out.dy = bestDy;
     out.state = state_;
+    lastConfidence_ = out.confidence;
     out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
     if (result)
         *result = out;
@@ -477,9 +565,8 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)
 {
     const int b = params_.effectiveBorder();
-    quantizer_->quantize(image, expand(box_, b), &scratch_);
-    ModelHistograms hist
-        = computeModelHistograms(scratch_, box_, b, image.bounds(), quantizer_->binCount());
+    ModelHistograms hist = computeModelHistograms(indexMap(image, expand(box_, b), &scratch_), box_,
+        b, image.bounds(), quantizer_->binCount());
     const std::size_t bins = hist.target.size();
     const double targetArea = static_cast<double>(box_.area());
     double ringArea = 0;

@@ -206,3 +206,124 @@ TEST(MultiTracker, DropsTargetsThatNoLongerFit)
     EXPECT_NE(r[0].error.find("outside"), std::string::npos) << r[0].error;
     EXPECT_EQ(mt.size(), 0u);
 }
+
+// The shared frame map: with many targets the MultiTracker quantises the frame once and every
+// tracker reads it; the reports must be exactly those of trackers that quantise their own
+// regions (each Tracker run alone, outside any MultiTracker).
+TEST(MultiTracker, SharedFrameMapEqualsTrackersAlone)
+{
+    synth::SequenceGenerator gen(synth::defaultScene(360, 288, 12, 12, 17));
+    TrackerParams params;
+    params.exclusionIou = 0.0; // (exclusion is the MultiTracker's own: trackers alone lack it)
+    MultiTracker many(params, 2);
+    std::vector<Tracker> alone;
+    std::vector<std::uint8_t> rgb;
+    gen.render(0, rgb);
+    const ImageView first = ImageView::packed(PixelFormat::RGB, rgb.data(), 360 * 3, 360, 288);
+    for (int t = 0; t < 12; ++t) {
+        ASSERT_TRUE(many.add(t + 1, first, gen.truth(t, 0)));
+        TrackerParams own = params;
+        own.particle.seed = params.particle.seed ^ ((t + 1) * 0x9E3779B1u); // as paramsFor
+        alone.emplace_back(own);
+        ASSERT_TRUE(alone.back().init(first, gen.truth(t, 0)));
+    }
+    // 12 targets with radius 50 would quantise more pixels than the frame has: shared.
+    many.update(first); // the fresh targets' report
+    for (int n = 1; n < 12; ++n) {
+        gen.render(n, rgb);
+        const ImageView view = ImageView::packed(PixelFormat::RGB, rgb.data(), 360 * 3, 360, 288);
+        const auto reports = many.update(view);
+        ASSERT_EQ(reports.size(), 12u);
+        for (int t = 0; t < 12; ++t) {
+            TrackResult r;
+            ASSERT_TRUE(alone[t].update(view, &r));
+            EXPECT_EQ(reports[t].box, r.box) << "target " << t + 1 << " frame " << n;
+            EXPECT_EQ(reports[t].confidence, r.confidence) << "target " << t + 1;
+        }
+    }
+}
+
+TEST(FrameIndexMap, CoversOnlyItsOwnFrameAndSettings)
+{
+    std::vector<std::uint8_t> a(20 * 10 * 3, 7), b(a);
+    const ImageView va = ImageView::packed(PixelFormat::RGB, a.data(), 60, 20, 10);
+    const ImageView vb = ImageView::packed(PixelFormat::RGB, b.data(), 60, 20, 10);
+    const ColorQuantizer k4(PixelFormat::RGB, 4, ColorSpace::RGB);
+    const ColorQuantizer k3(PixelFormat::RGB, 3, ColorSpace::RGB);
+    FrameIndexMap map;
+    map.make(va, k4);
+    EXPECT_TRUE(map.covers(va, k4, Box{0, 0, 20, 10}));
+    EXPECT_TRUE(map.covers(va, k4, Box{5, 2, 3, 3}));
+    EXPECT_FALSE(map.covers(va, k4, Box{5, 2, 30, 3})); // beyond the frame
+    EXPECT_FALSE(map.covers(vb, k4, Box{0, 0, 4, 4})); // another frame
+    EXPECT_FALSE(map.covers(va, k3, Box{0, 0, 4, 4})); // another k
+    EXPECT_EQ(map.map.at(3, 3), k4.indexOf(7, 7, 7));
+}
+
+namespace
+{
+// A 240x100 grey frame with red 12x12 squares at the given x (y = 40).
+std::vector<std::uint8_t> squaresAt(std::initializer_list<int> xs)
+{
+    std::vector<std::uint8_t> rgb(240 * 100 * 3, 128);
+    for (int x : xs)
+        for (int y = 40; y < 52; ++y)
+            for (int i = x; i < x + 12; ++i) {
+                std::uint8_t *p = &rgb[(static_cast<std::size_t>(y) * 240 + i) * 3];
+                p[0] = 220;
+                p[1] = 20;
+                p[2] = 20;
+            }
+    return rgb;
+}
+} // namespace
+
+// Exclusion: two look-alikes 40 pixels apart; the second vanishes and its search reaches the
+// first, which looks exactly like its model. Without exclusion both boxes end on the first
+// square, both "tracking"; with it the less confident (here equal: the younger) target is lost
+// and shows where it was last seen, and the first keeps its box.
+TEST(MultiTracker, ExclusionLosesTheTargetThatTakesAnothersPlace)
+{
+    for (const double iou : {0.0, 0.5}) {
+        TrackerParams p;
+        p.templateCue.enabled = false;
+        p.backgroundBorder = 5; // the ring of each square does not reach the other square
+        p.exclusionIou = iou;
+        MultiTracker mt(p, 1);
+        auto both = squaresAt({60, 100});
+        const ImageView v0 = ImageView::packed(PixelFormat::RGB, both.data(), 720, 240, 100);
+        ASSERT_TRUE(mt.add(1, v0, Box{60, 40, 12, 12}));
+        ASSERT_TRUE(mt.add(2, v0, Box{100, 40, 12, 12}));
+        mt.update(v0);
+        auto reports = mt.update(v0);
+        ASSERT_EQ(reports.size(), 2u);
+        EXPECT_EQ(reports[1].box, (Box{100, 40, 12, 12}));
+        auto one = squaresAt({60});
+        const ImageView v1 = ImageView::packed(PixelFormat::RGB, one.data(), 720, 240, 100);
+        reports = mt.update(v1);
+        ASSERT_EQ(reports.size(), 2u);
+        EXPECT_EQ(reports[0].box, (Box{60, 40, 12, 12}));
+        EXPECT_EQ(reports[0].state, TargetState::Tracking);
+        if (iou == 0.0) {
+            EXPECT_EQ(reports[1].box, (Box{60, 40, 12, 12})) << "the failure exclusion prevents";
+            EXPECT_EQ(reports[1].state, TargetState::Tracking);
+        } else {
+            EXPECT_EQ(reports[1].state, TargetState::Lost);
+            EXPECT_EQ(reports[1].event, TargetEvent::Lost);
+            EXPECT_EQ(reports[1].box, (Box{100, 40, 12, 12})); // where it was last seen
+            EXPECT_EQ(mt.find(2)->state(), TargetState::Lost);
+            // It stays lost while only the first square is there (its regain would be on
+            // the first target's place, which is taken).
+            for (int n = 0; n < 5; ++n) {
+                reports = mt.update(v1);
+                EXPECT_EQ(reports[0].state, TargetState::Tracking);
+                EXPECT_EQ(reports[1].state, TargetState::Lost) << "frame " << n;
+            }
+            // The second square comes back: found again under its own id.
+            for (int n = 0; n < 3; ++n)
+                reports = mt.update(v0);
+            EXPECT_EQ(reports[1].state, TargetState::Tracking);
+            EXPECT_EQ(reports[1].box, (Box{100, 40, 12, 12}));
+        }
+    }
+}

@@ -87,6 +87,21 @@ TEST(Params, ValidationNamesTheValue)
     p = {};
     p.scale.colorCheck = 1.5;
     EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "scale colour check"));
+    p = {};
+    p.local.radius = -3;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "local search radius -3"));
+    p = {};
+    p.local.widenBelow = 2;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "widen-below 2"));
+    p = {};
+    p.local.speedFactor = -1;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "speed factor -1"));
+    p = {};
+    p.scale.interval = 0;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "scale interval 0"));
+    p = {};
+    p.templateCue.maxUpsample = -1;
+    EXPECT_TRUE(mentions(checkParams(p, PixelFormat::RGB), "max upsample -1"));
 }
 
 // Defect: one bad setting reset all the others. color-bits=8 is invalid on RGB (24-bit

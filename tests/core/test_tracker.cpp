@@ -170,3 +170,100 @@ INSTANTIATE_TEST_SUITE_P(Formats, TrackSequence,
         SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0, 1.2},
         SequenceCase{PixelFormat::RGB, ColorSpace::RGB, 0, 0.8}),
     caseName);
+
+namespace
+{
+// A 200x80 grey frame with a red 10x10 square at (x, 30).
+std::vector<std::uint8_t> squareAt(int x)
+{
+    std::vector<std::uint8_t> rgb(200 * 80 * 3, 128);
+    for (int y = 30; y < 40; ++y)
+        for (int i = x; i < x + 10; ++i) {
+            std::uint8_t *p = &rgb[(static_cast<std::size_t>(y) * 200 + i) * 3];
+            p[0] = 220;
+            p[1] = 20;
+            p[2] = 20;
+        }
+    return rgb;
+}
+} // namespace
+
+// The local search: centred on the predicted place while the target moves steadily, sized
+// 16 + speed; a jump past its edge widens it to the paper's search in the same frame, which
+// then finds what a tracker without the local search finds. Colour only, so that the choice
+// is the merit's own maximum.
+TEST(Tracker, LocalSearchFollowsThePredictionAndWidensAtItsEdge)
+{
+    TrackerParams local;
+    local.templateCue.enabled = false;
+    local.searchRadius = 50;
+    local.local.radius = 16;
+    TrackerParams plain = local;
+    plain.local.radius = 0;
+    Tracker a(local), b(plain);
+    auto frame = squareAt(40);
+    const ImageView v0 = ImageView::packed(PixelFormat::RGB, frame.data(), 600, 200, 80);
+    ASSERT_TRUE(a.init(v0, Box{40, 30, 10, 10}));
+    ASSERT_TRUE(b.init(v0, Box{40, 30, 10, 10}));
+    int x = 40;
+    TrackResult ra, rb;
+    for (int n = 1; n <= 6; ++n) {
+        x += 2;
+        frame = squareAt(x);
+        const ImageView v = ImageView::packed(PixelFormat::RGB, frame.data(), 600, 200, 80);
+        ASSERT_TRUE(a.update(v, &ra));
+        ASSERT_TRUE(b.update(v, &rb));
+        EXPECT_EQ(ra.box, (Box{x, 30, 10, 10})) << "frame " << n;
+        EXPECT_EQ(rb.box, ra.box) << "frame " << n;
+        EXPECT_FALSE(rb.localSearch);
+        // From the second frame on (a velocity seen) the search is local.
+        EXPECT_EQ(ra.localSearch, n >= 2) << "frame " << n;
+        if (n >= 2) {
+            EXPECT_GE(ra.radius, 17);
+            EXPECT_LE(ra.radius, 18); // 16 + ceil(smoothed speed <= 2)
+        } else {
+            EXPECT_EQ(ra.radius, 50);
+        }
+    }
+    // A jump of 20 pixels: past the local area of radius 18 around the prediction (x + 2), so
+    // its best window lies on its edge, partly over the square.
+    x += 20;
+    frame = squareAt(x);
+    const ImageView v = ImageView::packed(PixelFormat::RGB, frame.data(), 600, 200, 80);
+    ASSERT_TRUE(a.update(v, &ra));
+    ASSERT_TRUE(b.update(v, &rb));
+    EXPECT_TRUE(ra.widened);
+    EXPECT_FALSE(ra.localSearch);
+    EXPECT_EQ(ra.radius, 50);
+    EXPECT_EQ(ra.box, (Box{x, 30, 10, 10}));
+    EXPECT_EQ(ra.box, rb.box);
+    EXPECT_EQ(ra.merit, rb.merit);
+}
+
+// After a frame below local.widenBelow the next frame searches radius m around the box.
+TEST(Tracker, LocalSearchWidensAfterAnUnsureFrame)
+{
+    TrackerParams p;
+    p.templateCue.enabled = false;
+    p.local.radius = 16;
+    p.lostThreshold = 0.0; // never lost: the box stays and the confidence is just low
+    Tracker t(p);
+    auto frame = squareAt(40);
+    ImageView v = ImageView::packed(PixelFormat::RGB, frame.data(), 600, 200, 80);
+    ASSERT_TRUE(t.init(v, Box{40, 30, 10, 10}));
+    TrackResult r;
+    for (int n = 1; n <= 3; ++n) {
+        frame = squareAt(40 + 2 * n);
+        v = ImageView::packed(PixelFormat::RGB, frame.data(), 600, 200, 80);
+        ASSERT_TRUE(t.update(v, &r));
+    }
+    EXPECT_TRUE(r.localSearch);
+    // The square vanishes: an unsure frame, then the next one searches wide.
+    std::vector<std::uint8_t> empty(200 * 80 * 3, 128);
+    v = ImageView::packed(PixelFormat::RGB, empty.data(), 600, 200, 80);
+    ASSERT_TRUE(t.update(v, &r));
+    EXPECT_LT(r.confidence, p.local.widenBelow);
+    ASSERT_TRUE(t.update(v, &r));
+    EXPECT_FALSE(r.localSearch);
+    EXPECT_EQ(r.radius, p.searchRadius);
+}

@@ -114,6 +114,12 @@ private:
     };
 
     TrackerParams paramsFor(std::uint32_t id) const;
+    // Quantises the whole frame once when the targets' own regions would add up to more
+    // pixels than it has (many targets); false when each should quantise its own.
+    bool makeFrameMap(const ImageView &image);
+    // params().exclusionIou: of two tracked targets on one place the less confident is lost.
+    // `started`: the targets that started or relearned this frame (never lost by it).
+    void exclude(std::vector<TargetReport> &reports, const std::vector<bool> &started);
     // One target's work for one frame (search, relearn, or the report of a fresh start).
     void track(Target &t, const ImageView &image, TargetReport &r) const;
 
@@ -124,6 +130,8 @@ private:
     Clock clock_ = [] { return std::chrono::steady_clock::now(); };
     std::uint64_t nextTicket_ = 0;
     FrameBudget lastFrame_;
+    std::unique_ptr<ColorQuantizer> quantizer_; // for the frame map, of params_ and the format
+    FrameIndexMap frameMap_;
 };
 
 } // namespace cht

@@ -147,6 +147,10 @@ struct TemplateParams {
     double padding = 1.0;
     // The resampled patch's area in pixels (the grid is the nearest power of two to it per axis).
     int patchArea = 128 * 128;
+    // Largest resampling factor of the padded box to that area: a small target is not blown up
+    // past this many times its size per axis (its grid is smaller and cheaper instead); 0 = no
+    // limit.
+    double maxUpsample = 0.0;
     CorrelationParams filter;
     // Per frame, each cue's share follows how clearly it picks a place (its peak above its mean
     // over the search area); `weight` is the share at equal clarity.
@@ -157,8 +161,8 @@ struct TemplateParams {
 
     auto tie() const
     {
-        return std::tie(enabled, weight, learningRate, cell, padding, patchArea, filter,
-            adaptiveWeight, colorFloor);
+        return std::tie(enabled, weight, learningRate, cell, padding, patchArea, maxUpsample,
+            filter, adaptiveWeight, colorFloor);
     }
 };
 CHT_TIED_EQUALITY(TemplateParams);
@@ -176,15 +180,33 @@ struct ScaleParams {
     // change the colours refuse is still made when the template prefers it by the penalty
     // twice over (response * penalty^2 above staying's). 0 = the template decides alone.
     double colorCheck = 0.5;
+    // Frames between scale estimates while the size holds: after an estimate that kept the size
+    // the next interval - 1 frames try no other scale (a change is estimated again the next
+    // frame). 1 = every frame.
+    int interval = 1;
 
-    auto tie() const { return std::tie(enabled, step, penalty, minSize, colorCheck); }
+    auto tie() const { return std::tie(enabled, step, penalty, minSize, colorCheck, interval); }
 };
 CHT_TIED_EQUALITY(ScaleParams);
+
+// The local search (not in the paper): while the target is tracked confidently, the exhaustive
+// search is centred on the place its smoothed velocity predicts, with a radius sized by that
+// speed, instead of radius m around the last box. It widens to the paper's search (radius m
+// around the last box) in the same frame when the best window lies on the local area's edge
+// (the merit still rises outwards), and in the next frame after one below widenBelow.
+struct LocalSearchParams {
+    int radius = 0; // smallest local radius, pixels; 0 = off (always radius m)
+    double speedFactor = 1.0; // the radius grows by this times the smoothed speed (px / frame)
+    double widenBelow = 0.6; // a frame's confidence under this: the next one searches radius m
+    auto tie() const { return std::tie(radius, speedFactor, widenBelow); }
+};
+CHT_TIED_EQUALITY(LocalSearchParams);
 
 struct TrackerParams {
     int colorBits = 4; // k (eq. 3)
     ColorSpace colorSpace = ColorSpace::RGB;
     int searchRadius = 50; // m (eq. 16)
+    LocalSearchParams local; // a smaller search around the predicted place while tracking
     int backgroundBorder = -1; // b (eq. 6); negative: b = m, as the paper suggests
     WeightParams weights; // w_max and gauss sigma
     SearchMethod method = SearchMethod::Exhaustive;
@@ -211,14 +233,19 @@ struct TrackerParams {
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;
+    // Exclusion (MultiTracker): two tracked targets may not claim the same person. When two
+    // boxes overlap by at least this IoU, the less confident target is lost (it shows no box
+    // and searches as a lost target does); 0 = off. (PETS09-S2L1: IDF1 0.481 -> 0.490, boxes on
+    // another person 13.5 % -> 8.6 %, switches 41 -> 26; docs/benchmarks.md.)
+    double exclusionIou = 0.5;
 
     int effectiveBorder() const { return backgroundBorder < 0 ? searchRadius : backgroundBorder; }
 
     auto tie() const
     {
-        return std::tie(colorBits, colorSpace, searchRadius, backgroundBorder, weights, method,
-            particle, adapt, templateCue, scale, colorLearningRate, learnThreshold, lostThreshold,
-            lostAfterFrames, reacquireThreshold, maxLostFrames);
+        return std::tie(colorBits, colorSpace, searchRadius, local, backgroundBorder, weights,
+            method, particle, adapt, templateCue, scale, colorLearningRate, learnThreshold,
+            lostThreshold, lostAfterFrames, reacquireThreshold, maxLostFrames, exclusionIou);
     }
 };
 CHT_TIED_EQUALITY(TrackerParams);

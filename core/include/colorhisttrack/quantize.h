@@ -106,4 +106,19 @@ private:
     std::shared_ptr<const std::vector<std::uint16_t>> table_;
 };
 
+// One frame's colour indices, shared by many trackers: the map of `frame` (the plane
+// pointers it was made from) by a quantizer of format, k and colour space as recorded.
+struct FrameIndexMap {
+    IndexMap map;
+    const std::uint8_t *frame = nullptr;
+    PixelFormat format = PixelFormat::RGB;
+    int colorBits = 0;
+    ColorSpace space = ColorSpace::RGB;
+
+    // Quantises the whole of `image` with `quantizer`.
+    void make(const ImageView &image, const ColorQuantizer &quantizer);
+    // Whether it holds `image`'s indices as `quantizer` would give them, for all of `region`.
+    bool covers(const ImageView &image, const ColorQuantizer &quantizer, const Box &region) const;
+};
+
 } // namespace cht

@@ -59,6 +59,10 @@ struct TrackResult {
     TargetEvent event = TargetEvent::None;
     int lostFrames = 0; // frames spent lost so far (0 while tracking)
     int radius = 0; // the search radius used for this frame
+    // The local search (LocalSearchParams) chose this frame's place; widened: it was tried and
+    // its best lay on its edge, so the search of radius m decided.
+    bool localSearch = false;
+    bool widened = false;
 };
 
 class ParticleFilter;
@@ -83,6 +87,11 @@ public:
     // there.
     Status update(const ImageView &image, TrackResult *result);
 
+    // Loses the target now, as a run of low frames would: the box goes back to where it was
+    // last seen confidently and the next update() searches for a lost target (the
+    // MultiTracker's exclusion, when another target holds the same place). No-op when lost.
+    void markLost();
+
     bool initialized() const { return initialized_; }
     const Box &box() const { return box_; }
     TargetState state() const { return state_; }
@@ -97,6 +106,11 @@ public:
     // MultiTracker lends its own when it tracks fewer targets than it has threads); nullptr =
     // the calling thread alone. The result is the same either way.
     void setSearchPool(ThreadPool *pool) { searchPool_ = pool; }
+    // A colour-index map of the whole frame that the next update() may read instead of
+    // quantising its own regions (the MultiTracker makes one per frame for many targets); used
+    // only where it was made from this frame with this tracker's format, k and colour space, so
+    // the result is the same. nullptr = quantise alone.
+    void setFrameMap(const FrameIndexMap *map) { frameMap_ = map; }
 
 private:
     void learn(const ImageView &image, double colorRate, double templateRate);
@@ -104,6 +118,24 @@ private:
     void setBoxFromState(const Box &bounds);
     // The best window of a coarse colour search of `radius` around the box, every step-th pixel.
     Box coarseCandidate(const ImageView &image, int radius, int step);
+    // The best place in the displacement area of `radius` around `searchBox` (scratch_ must
+    // cover it): the exhaustive merit map fused with the template's answer. dx, dy relative to
+    // searchBox; onEdge: the choice lies on the area's edge where the frame did not cut it.
+    struct AreaChoice {
+        int dx = 0, dy = 0;
+        std::int64_t merit = 0;
+        double templateValue = 0.0;
+        double weight = 0.0; // the template's share this frame
+        bool onEdge = false;
+    };
+    AreaChoice searchArea(const ImageView &image, const IndexMap &map, const Box &searchBox,
+        int radius, bool templateOn, double self);
+    // The colour indices of `region`: the shared frame map where it covers them, else
+    // quantised into `scratch`.
+    const IndexMap &indexMap(const ImageView &image, const Box &region, IndexMap *scratch);
+    // The local search's box (the predicted place) and radius; false when this frame searches
+    // radius m around the box (off, no motion seen yet, the last frame unsure, or fast).
+    bool localSearchArea(Box *area, int *radius) const;
     // Whether the colours agree with resizing the box by `factor` about its centre.
     bool colorAgreesWithScale(const ImageView &image, double factor);
 
@@ -118,6 +150,7 @@ private:
     IndexMap scratch_;
     IndexMap scaleScratch_;
     ThreadPool *searchPool_ = nullptr;
+    const FrameIndexMap *frameMap_ = nullptr;
     MeritMap merits_; // the exhaustive search's, kept to reuse its storage
     std::vector<float> templ_; // the template's answer at each displacement, likewise
     TargetState state_ = TargetState::Tracking;
@@ -130,10 +163,13 @@ private:
     // Target state in floating point: centre and size.
     double centerX_ = 0, centerY_ = 0, sizeW_ = 0, sizeH_ = 0;
     double lastGoodX_ = 0, lastGoodY_ = 0; // centre at the last frame above the lost threshold
+    double frameStartGoodX_ = 0, frameStartGoodY_ = 0; // the same before this frame's update
+    int frameStartLostFrames_ = 0; // lostFrames_ before this frame's update (0: tracking)
     CorrelationFilter filter_;
     int gridW_ = 0, gridH_ = 0;
     double patchW_ = 0, patchH_ = 0; // patch size at scale 1 (the init box's)
     double scale_ = 1.0; // current size over the init size, for the patch
+    int framesSinceScale_ = 0; // tracked frames since the last scale estimate (scale.interval)
     // Running typical template response and colour confidence of the tracked frames.
     double typicalTemplate_ = 0.0, typicalColor_ = 1.0;
     int typicalCount_ = 0; // frames averaged into them so far
@@ -145,6 +181,7 @@ private:
 
     // Smoothed velocity (pixels per frame) and frames observed, for method = Auto.
     double velocityX_ = 0.0, velocityY_ = 0.0;
+    double lastConfidence_ = 1.0; // the last update's confidence
     int motionFrames_ = 0;
     bool usedParticles_ = false;
     WindowCost particleCost_;
