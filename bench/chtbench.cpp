@@ -28,6 +28,7 @@
 
 #include <gst/video/video.h>
 
+#include "colorhisttrack/multitracker.h"
 #include "colorhisttrack/tracker.h"
 #include "gstrun.h"
 #include "json.h"
@@ -463,6 +464,7 @@ RunResult runImread(const TrackerDef &t, const Sequence &seq, const std::vector<
 
 struct Options {
     std::vector<fs::path> otbDirs;
+    std::vector<fs::path> motDirs;
     bool generated = false;
     bool speed = false;
     bool quick = false;
@@ -963,6 +965,178 @@ bool speed(const Options &opt, const std::vector<std::pair<std::string, std::str
     return true;
 }
 
+// ---------------------------------------------------------------------------------------
+// Crowds with identities (MOTChallenge folders): every person is started from their first box
+// on the frame they first appear, and scored with the identity given by that start.
+
+// The MOT sequences under `dir`: dir itself when it holds gt.txt or gt/gt.txt, else each
+// sub-folder that does.
+std::vector<fs::path> motSequences(const fs::path &dir)
+{
+    auto isSeq = [](const fs::path &d) {
+        return fs::exists(d / "gt.txt") || fs::exists(d / "gt" / "gt.txt");
+    };
+    if (isSeq(dir))
+        return {dir};
+    std::vector<fs::path> out;
+    std::error_code ec;
+    for (const auto &e : fs::directory_iterator(dir, ec))
+        if (e.is_directory() && isSeq(e.path()))
+            out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+bool motSet(const fs::path &dir, const Options &opt, Json &json)
+{
+    std::string error;
+    const auto seqs = motSequences(dir);
+    if (seqs.empty()) {
+        std::fprintf(
+            stderr, "chtbench: %s: no MOTChallenge sequence (gt.txt or gt/gt.txt)\n", dir.c_str());
+        return false;
+    }
+    std::printf("\n== mot: %zu sequence(s) from %s (jpegdec ! videoconvert to RGB, then "
+                "colorhisttrack; each person started by add-target on their first frame)\n",
+        seqs.size(), dir.c_str());
+    std::printf("%-22s %-10s %7s %7s %9s %8s %7s %7s\n", "sequence", "tracker", "people", "IDF1",
+        "on-other", "switches", "fps", "frames");
+    Json arr = Json::array();
+    for (const fs::path &seqDir : seqs) {
+        const fs::path imgDir = fs::exists(seqDir / "img1") ? seqDir / "img1" : seqDir / "img";
+        const fs::path gtFile
+            = fs::exists(seqDir / "gt" / "gt.txt") ? seqDir / "gt" / "gt.txt" : seqDir / "gt.txt";
+        std::vector<fs::path> files;
+        std::error_code ec;
+        for (const auto &e : fs::directory_iterator(imgDir, ec))
+            if (e.path().extension() == ".jpg")
+                files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        if (opt.maxFrames > 0 && static_cast<int>(files.size()) > opt.maxFrames)
+            files.resize(static_cast<std::size_t>(opt.maxFrames));
+        const auto text = readFile(gtFile);
+        auto truth = chtbench::parseMotTruth(
+            text ? std::string(text->begin(), text->end()) : std::string(), &error);
+        if (files.empty() || !truth) {
+            std::fprintf(stderr, "chtbench: %s: %s\n", seqDir.c_str(),
+                files.empty() ? "no img1/*.jpg" : error.c_str());
+            return false;
+        }
+        truth->resize(files.size());
+        chtbench::EncodedSequence enc;
+        enc.mime = "image/jpeg";
+        for (const auto &f : files)
+            enc.images.push_back(*readFile(f));
+        cv::Mat first = cv::imdecode(enc.images[0], cv::IMREAD_UNCHANGED);
+        enc.width = first.cols;
+        enc.height = first.rows;
+        progress("[mot] decoding " + seqDir.filename().string());
+        auto frames = chtbench::decode(enc, "rgb", 0, &error);
+        if (!frames) {
+            std::fprintf(stderr, "chtbench: %s: %s\n", seqDir.c_str(), error.c_str());
+            return false;
+        }
+        const chtbench::MotTruth &gt = *truth;
+        for (const TrackerDef &def : opt.trackers) {
+            if (!def.ours)
+                continue;
+            std::vector<std::pair<std::string, std::string>> props;
+            chtbench::parseProps(def.props, &props, &error); // checked in main
+            // Each person starts with add-target just before the frame they first appear on; the
+            // id the signal returns is theirs.
+            std::map<unsigned, int> personOf;
+            std::map<int, chtbench::MotTrack> tracks;
+            chtbench::ElementSpec spec;
+            spec.factory = "colorhisttrack";
+            spec.props = props;
+            const std::size_t count = frames->buffers.size();
+            spec.beforeFrame = [&](GstElement *el, std::size_t n) {
+                for (const auto &p : gt[n]) {
+                    if (tracks.count(p.id))
+                        continue;
+                    guint id = 0;
+                    g_signal_emit_by_name(el, "add-target", static_cast<gint>(std::lround(p.box.x)),
+                        static_cast<gint>(std::lround(p.box.y)),
+                        static_cast<gint>(std::lround(p.box.w)),
+                        static_cast<gint>(std::lround(p.box.h)), &id);
+                    chtbench::MotTrack t;
+                    t.person = p.id;
+                    t.start = n;
+                    t.shown.assign(count, RectF{0, 0, 0, 0, false});
+                    tracks[p.id] = t;
+                    if (id != 0)
+                        personOf[id] = p.id;
+                }
+            };
+            progress("[mot] " + seqDir.filename().string());
+            auto run = chtbench::runElement(*frames, spec, 120.0 + 2.0 * count, &error);
+            if (!run) {
+                std::fprintf(stderr, "chtbench: %s: %s\n", seqDir.c_str(), error.c_str());
+                return false;
+            }
+            for (std::size_t n = 0; n < run->all.size() && n < count; ++n)
+                for (const auto &b : run->all[n]) {
+                    auto p = personOf.find(b.id);
+                    if (p != personOf.end())
+                        tracks[p->second].shown[n] = b.box;
+                }
+            std::vector<double> ms = run->ms;
+            if (!ms.empty())
+                ms.erase(ms.begin());
+            std::vector<chtbench::MotTrack> list;
+            for (auto &kv : tracks)
+                list.push_back(kv.second);
+            {
+                // Every shown box, MOTChallenge's result form (frame,id,x,y,w,h,1,-1,-1,-1;
+                // 1-based), for a look at the frames or another scorer.
+                std::ofstream res(opt.out / (seqDir.filename().string() + "." + def.name + ".txt"));
+                for (std::size_t n = 0; n < count; ++n)
+                    for (const auto &t : list)
+                        if (t.shown[n].valid)
+                            res << n + 1 << ',' << t.person << ',' << t.shown[n].x + 1 << ','
+                                << t.shown[n].y + 1 << ',' << t.shown[n].w << ',' << t.shown[n].h
+                                << ",1,-1,-1,-1\n";
+            }
+            const chtbench::MotScores sc = chtbench::scoreMot(*truth, list);
+            const chtbench::Spread sp = chtbench::spread(ms);
+            progress("");
+            std::printf("%-22s %-10s %7zu %7.3f %8.1f%% %8d %7.1f %7zu\n",
+                seqDir.filename().c_str(), def.name.c_str(), list.size(), sc.idf1,
+                100.0 * sc.onOtherShare, sc.switches, 1000.0 / std::max(sp.median, 1e-9),
+                frames->buffers.size());
+            Json j = Json::object();
+            j["sequence"] = seqDir.filename().string();
+            j["tracker"] = def.name;
+            j["people"] = static_cast<int>(list.size());
+            j["frames"] = static_cast<int>(frames->buffers.size());
+            j["idf1"] = sc.idf1;
+            j["on_other_share"] = sc.onOtherShare;
+            j["switches"] = sc.switches;
+            j["tp"] = static_cast<double>(sc.tp);
+            j["fp"] = static_cast<double>(sc.fp);
+            j["fn"] = static_cast<double>(sc.fn);
+            j["ms"] = spreadJson(sp);
+            Json people = Json::array();
+            for (const auto &t : list) {
+                const chtbench::MotScores one = chtbench::scoreMot(*truth, {t});
+                Json q = Json::object();
+                q["person"] = t.person;
+                q["start"] = static_cast<int>(t.start);
+                q["tp"] = static_cast<double>(one.tp);
+                q["fp"] = static_cast<double>(one.fp);
+                q["fn"] = static_cast<double>(one.fn);
+                q["on_other"] = static_cast<double>(one.onOther);
+                q["switches"] = one.switches;
+                people.push(q);
+            }
+            j["per_person"] = people;
+            arr.push(j);
+        }
+    }
+    json[dir.filename().string()] = arr;
+    return true;
+}
+
 void usage()
 {
     std::fprintf(stderr,
@@ -972,9 +1146,12 @@ void usage()
         "  --otb DIR       a sequence folder (DIR/img/*.jpg|png, DIR/groundtruth_rect*.txt) or a\n"
         "                  folder of them; each DIR is one set, named after it\n"
         "  --generated     the built-in generated sequences (JPEG in memory)\n"
+        "  --mot DIR       a MOTChallenge sequence (img1/ or img/, gt/gt.txt or gt.txt) or a\n"
+        "                  folder of them: IDF1, boxes on another person, switches\n"
         "  --speed         element time against targets and search radius, one target against\n"
         "                  cvtracker\n"
-        "  --all           --otb ../shared/data/otb (when present) --generated --speed\n"
+        "  --all           --otb ../shared/data/otb --mot ../shared/data/mot (when present)\n"
+        "                  --generated --speed\n"
         "  --quick         a few frames of each sequence and few speed points (the tests' run)\n"
         "  --paths LIST    imread,rgb,i420,nv12,h264 (the default: all)\n"
         "  --trackers LIST cht and cvtracker algorithms: CSRT,KCF,MOSSE,MedianFlow,MIL,Boosting,\n"
@@ -1029,6 +1206,8 @@ int main(int argc, char **argv)
         };
         if (a == "--otb")
             opt.otbDirs.push_back(value());
+        else if (a == "--mot")
+            opt.motDirs.push_back(value());
         else if (a == "--generated")
             opt.generated = true;
         else if (a == "--speed")
@@ -1041,6 +1220,9 @@ int main(int argc, char **argv)
             else
                 std::fprintf(stderr, "chtbench: %s not found, running without real sequences\n",
                     shared.c_str());
+            const fs::path mot = fs::path("..") / "shared" / "data" / "mot";
+            if (fs::is_directory(mot))
+                opt.motDirs.push_back(mot);
         } else if (a == "--quick")
             opt.quick = true;
         else if (a == "--no-plots")
@@ -1081,7 +1263,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (opt.otbDirs.empty() && !opt.generated && !opt.speed) {
+    if (opt.otbDirs.empty() && opt.motDirs.empty() && !opt.generated && !opt.speed) {
         usage();
         return 2;
     }
@@ -1252,6 +1434,13 @@ int main(int argc, char **argv)
         setsJson[name] = sj;
     }
     json["sets"] = setsJson;
+    if (!opt.motDirs.empty()) {
+        Json mot = Json::object();
+        for (const auto &d : opt.motDirs)
+            if (!motSet(d, opt, mot))
+                return 1;
+        json["mot"] = mot;
+    }
     if (opt.speed) {
         Json sp = Json::object();
         if (!speed(opt, userProps, sp))

@@ -374,15 +374,23 @@ GstPadProbeReturn srcProbe(GstPad *, GstPadProbeInfo *info, gpointer data)
     RectF box{0, 0, 0, 0, false};
     int count = 0;
     gpointer state = nullptr;
+    std::vector<TaggedBox> all;
     while (GstMeta *m = gst_buffer_iterate_meta_filtered(
                buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
         auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(m);
+        const RectF b{double(roi->x), double(roi->y), double(roi->w), double(roi->h),
+            roi->w > 0 && roi->h > 0};
         if (count++ == 0)
-            box = RectF{double(roi->x), double(roi->y), double(roi->w), double(roi->h),
-                roi->w > 0 && roi->h > 0};
+            box = b;
+        TaggedBox t{0, b};
+        if (const GstStructure *p
+            = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack"))
+            gst_structure_get_uint(p, "id", &t.id);
+        all.push_back(t);
     }
     {
         std::lock_guard<std::mutex> g(st->lock);
+        st->run->all.push_back(std::move(all));
         st->run->ms.push_back(std::chrono::duration<double, std::milli>(now - st->in).count());
         st->run->boxes.push_back(box);
         st->run->boxesPerFrameMax = std::max(st->run->boxesPerFrameMax, count);
@@ -495,6 +503,8 @@ std::optional<ElementRun> runElement(
     // One buffer at a time: the next is pushed when the element has let the previous one out,
     // so that copying frames never competes with the element for the cores.
     for (std::size_t n = 0; ok && n < frames.buffers.size(); ++n) {
+        if (spec.beforeFrame)
+            spec.beforeFrame(tracker, n);
         GstBuffer *b = gst_buffer_copy_deep(frames.buffers[n]);
         if (gst_app_src_push_buffer(GST_APP_SRC(src), b) != GST_FLOW_OK) {
             *error = "appsrc refused a frame";

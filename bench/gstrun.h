@@ -7,6 +7,7 @@
 #include <gst/gst.h>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -67,6 +68,16 @@ struct ElementSpec {
     std::string factory; // "colorhisttrack" or "cvtracker"
     std::vector<std::pair<std::string, std::string>> props;
     bool needsRgb = false; // insert videoconvert ! video/x-raw,format=RGB before it
+    // Called just before frame n is pushed (e.g. to emit add-target for a person first seen
+    // on frame n); may be empty.
+    std::function<void(GstElement *tracker, std::size_t n)> beforeFrame;
+};
+
+// One ROI meta of an output frame: its box and the track id colorhisttrack put in its
+// "colorhisttrack" parameters (0 when it has none).
+struct TaggedBox {
+    unsigned id = 0;
+    RectF box;
 };
 
 // Splits "a=1 b=two" into pairs; false (and `error`) on a word without '='.
@@ -79,6 +90,7 @@ struct ElementRun {
     std::vector<RectF> boxes;
     std::vector<double> ms; // element time per frame: sink-pad probe to src-pad probe
     int boxesPerFrameMax = 0;
+    std::vector<std::vector<TaggedBox>> all; // every ROI meta of each frame
 };
 
 // Runs `spec` over `frames` (appsrc ! [videoconvert ! RGB !] element ! fakesink), one buffer

@@ -164,4 +164,87 @@ Spread spread(std::vector<double> values)
     return s;
 }
 
+std::optional<MotTruth> parseMotTruth(const std::string &text, std::string *error)
+{
+    MotTruth out;
+    std::istringstream in(text);
+    std::string line;
+    int lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (line.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+        for (char &c : line)
+            if (c == ',')
+                c = ' ';
+        std::istringstream f(line);
+        double frame = 0, id = 0, x = 0, y = 0, w = 0, h = 0, conf = 1;
+        if (!(f >> frame >> id >> x >> y >> w >> h) || frame < 1 || frame > 1e7 || w <= 0
+            || h <= 0) {
+            *error = "line " + std::to_string(lineNo) + ": not frame,id,x,y,w,h,...";
+            return std::nullopt;
+        }
+        f >> conf;
+        if (conf == 0)
+            continue;
+        const auto n = static_cast<std::size_t>(frame) - 1;
+        if (out.size() <= n)
+            out.resize(n + 1);
+        out[n].push_back(MotBox{static_cast<int>(id), RectF{x - 1, y - 1, w, h}});
+    }
+    if (out.empty()) {
+        *error = "no boxes";
+        return std::nullopt;
+    }
+    return out;
+}
+
+MotScores scoreMot(const MotTruth &truth, const std::vector<MotTrack> &tracks)
+{
+    MotScores s;
+    for (const MotTrack &t : tracks) {
+        int lastMatch = 0; // the person the last matching box was on (0: none yet)
+        const std::size_t frames = std::min(truth.size(), t.shown.size());
+        for (std::size_t n = t.start + 1; n < frames; ++n) {
+            const RectF *own = nullptr;
+            int best = 0;
+            double bestIou = 0.5;
+            const RectF &b = t.shown[n];
+            for (const MotBox &p : truth[n]) {
+                if (p.id == t.person)
+                    own = &p.box;
+                if (b.valid) {
+                    const double o = iou(b, p.box);
+                    if (o >= bestIou) {
+                        bestIou = o;
+                        best = p.id;
+                    }
+                }
+            }
+            const bool match = b.valid && own && iou(b, *own) >= 0.5;
+            if (b.valid) {
+                ++s.shown;
+                if (match)
+                    ++s.tp;
+                else
+                    ++s.fp;
+                if (!match && best != 0)
+                    ++s.onOther;
+            }
+            if (own && !match)
+                ++s.fn;
+            const int matched = match ? t.person : best;
+            if (matched != 0) {
+                if (lastMatch != 0 && matched != lastMatch)
+                    ++s.switches;
+                lastMatch = matched;
+            }
+        }
+    }
+    const double d = 2.0 * s.tp + s.fp + s.fn;
+    s.idf1 = d > 0 ? 2.0 * s.tp / d : 0.0;
+    s.onOtherShare = s.shown > 0 ? static_cast<double>(s.onOther) / s.shown : 0.0;
+    return s;
+}
+
 } // namespace chtbench

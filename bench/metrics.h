@@ -44,6 +44,38 @@ Scores average(const std::vector<Scores> &perSequence);
 // tabs or spaces; "NaN" fields make an invalid box. Converted to 0-based x, y.
 std::optional<std::vector<RectF>> parseGroundTruth(const std::string &text, std::string *error);
 
+// MOTChallenge ground truth (gt.txt: frame,id,x,y,w,h,conf,...; 1-based frames and pixels):
+// per frame (0-based), the people visible in it. Lines with conf 0 (ignored regions) are left
+// out.
+struct MotBox {
+    int id = 0;
+    RectF box; // 0-based pixels
+};
+using MotTruth = std::vector<std::vector<MotBox>>;
+std::optional<MotTruth> parseMotTruth(const std::string &text, std::string *error);
+
+// One track's output per frame: a box it shows (valid) or none, for the track started on
+// person `person` at frame `start` (that frame is not scored).
+struct MotTrack {
+    int person = 0;
+    std::size_t start = 0;
+    std::vector<RectF> shown; // one entry per frame of the sequence
+};
+
+// Identity scores with the identity each track was started with (no matching of tracks to
+// people): a shown box with IoU >= 0.5 to its person's box is a true positive, any other shown
+// box a false positive (the person absent included), a frame where the person is visible and
+// no such box is shown a false negative. IDF1 = 2 TP / (2 TP + FP + FN). onOther: shown boxes
+// with IoU >= 0.5 to another person and not to their own; switches: changes of the person a
+// track's box matches (IoU >= 0.5, the best) between two frames where it matches someone.
+struct MotScores {
+    long long tp = 0, fp = 0, fn = 0, shown = 0, onOther = 0;
+    int switches = 0;
+    double idf1 = 0;
+    double onOtherShare = 0; // onOther / shown
+};
+MotScores scoreMot(const MotTruth &truth, const std::vector<MotTrack> &tracks);
+
 // Percentiles (linear interpolation between order statistics), mean and extremes of a sample.
 struct Spread {
     double median = 0, p10 = 0, p90 = 0, p99 = 0, mean = 0, max = 0;

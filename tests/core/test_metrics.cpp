@@ -103,3 +103,46 @@ TEST(Metrics, FramesWithoutABoxAreMisses)
     EXPECT_NEAR(s.auc, 0.5 * 20 / 21.0, 1e-12);
     EXPECT_DOUBLE_EQ(s.precision20, 0.5);
 }
+
+TEST(Metrics, MotTruthIsPerFrameAndZeroBased)
+{
+    std::string error;
+    const auto t = parseMotTruth("1,9,11,21,5,6,1,-1,-1,-1\n3,4,1,1,2,2,1,-1,-1,-1\n"
+                                 "3,5,1,1,2,2,0,-1,-1,-1\n",
+        &error);
+    ASSERT_TRUE(t) << error;
+    ASSERT_EQ(t->size(), 3u);
+    ASSERT_EQ((*t)[0].size(), 1u);
+    EXPECT_EQ((*t)[0][0].id, 9);
+    EXPECT_DOUBLE_EQ((*t)[0][0].box.x, 10);
+    EXPECT_DOUBLE_EQ((*t)[0][0].box.y, 20);
+    EXPECT_TRUE((*t)[1].empty());
+    ASSERT_EQ((*t)[2].size(), 1u); // the conf-0 line is an ignored region
+    EXPECT_FALSE(parseMotTruth("1,2,3\n", &error));
+    EXPECT_FALSE(parseMotTruth("", &error));
+}
+
+TEST(Metrics, MotIdentityScoresByHand)
+{
+    // Person 1 at x 0 on frames 0-3, person 2 at x 20 on frames 0-2 (gone on frame 3).
+    const RectF p1{0, 0, 10, 10}, p2{20, 0, 10, 10}, none{0, 0, 0, 0, false};
+    MotTruth truth(4);
+    for (int n = 0; n < 4; ++n) {
+        truth[n].push_back({1, p1});
+        if (n < 3)
+            truth[n].push_back({2, p2});
+    }
+    // Track of person 1 from frame 0: right on 1, on person 2 on 2 (FP, FN, on another, a
+    // switch), nothing on 3 (FN). Track of person 2 from frame 1: right on 2, shown on 3 where
+    // person 2 is gone (FP, on nobody).
+    const std::vector<MotTrack> tracks = {{1, 0, {p1, p1, p2, none}}, {2, 1, {none, p2, p2, p2}}};
+    const MotScores s = scoreMot(truth, tracks);
+    EXPECT_EQ(s.tp, 2);
+    EXPECT_EQ(s.fp, 2);
+    EXPECT_EQ(s.fn, 2);
+    EXPECT_EQ(s.shown, 4);
+    EXPECT_EQ(s.onOther, 1);
+    EXPECT_EQ(s.switches, 1);
+    EXPECT_DOUBLE_EQ(s.idf1, 0.5);
+    EXPECT_DOUBLE_EQ(s.onOtherShare, 0.25);
+}
