@@ -7,27 +7,44 @@
 namespace cht
 {
 
+namespace
+{
+// The far edges in 64 bits: x + width of a box near 2^31 does not fit an int.
+long long rightEnd(const Box &b)
+{
+    return static_cast<long long>(b.x) + b.width;
+}
+long long bottomEnd(const Box &b)
+{
+    return static_cast<long long>(b.y) + b.height;
+}
+} // namespace
+
 Box intersect(const Box &a, const Box &b)
 {
     const int x0 = std::max(a.x, b.x);
     const int y0 = std::max(a.y, b.y);
-    const int x1 = std::min(a.x + a.width, b.x + b.width);
-    const int y1 = std::min(a.y + a.height, b.y + b.height);
+    const long long x1 = std::min(rightEnd(a), rightEnd(b));
+    const long long y1 = std::min(bottomEnd(a), bottomEnd(b));
     if (x1 <= x0 || y1 <= y0)
         return Box{x0, y0, 0, 0};
-    return Box{x0, y0, x1 - x0, y1 - y0};
+    // x1 - x0 is at most the narrower width, so it fits an int.
+    return Box{x0, y0, static_cast<int>(x1 - x0), static_cast<int>(y1 - y0)};
 }
 
 Box expand(const Box &box, int by)
 {
-    return Box{box.x - by, box.y - by, box.width + 2 * by, box.height + 2 * by};
+    const long long grow = 2LL * by;
+    return Box{Box::saturate(static_cast<long long>(box.x) - by),
+        Box::saturate(static_cast<long long>(box.y) - by),
+        Box::saturate(static_cast<long long>(box.width) + grow),
+        Box::saturate(static_cast<long long>(box.height) + grow)};
 }
 
 bool contains(const Box &outer, const Box &inner)
 {
-    return inner.x >= outer.x && inner.y >= outer.y
-        && inner.x + inner.width <= outer.x + outer.width
-        && inner.y + inner.height <= outer.y + outer.height;
+    return inner.x >= outer.x && inner.y >= outer.y && rightEnd(inner) <= rightEnd(outer)
+        && bottomEnd(inner) <= bottomEnd(outer);
 }
 
 double overlap(const Box &a, const Box &b)

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
-// The roi property's box-list syntax: good strings, and every kind of bad one with its message.
+// The roi property's box-list syntax: good strings, and every kind of bad one with its message;
+// and the box arithmetic on boxes an upstream element may send, up to the ends of int.
 #include <gtest/gtest.h>
+
+#include <climits>
 
 #include "colorhisttrack/boxlist.h"
 
@@ -45,4 +48,35 @@ TEST(BoxList, RefusesMalformedStringsAndSaysWhy)
         EXPECT_FALSE(parseBoxList(b.text, &error)) << b.text;
         EXPECT_NE(error.find(b.message), std::string::npos) << b.text << ": " << error;
     }
+}
+
+// Upstream ROI meta carries unsigned coordinates; a box near 2^31 reaches intersect() from
+// seedTargets and the ROI walk. Defect: x + width overflowed int (UBSan: signed overflow), and
+// the wrapped edge made a box at the far right look empty or span the frame.
+TEST(BoxArithmetic, IntersectNearTheEndsOfIntDoesNotOverflow)
+{
+    const Box farRight{INT_MAX - 10, 5, 100, 10};
+    const Box wide{0, 0, INT_MAX, 20};
+    EXPECT_EQ(intersect(farRight, wide), (Box{INT_MAX - 10, 5, 10, 10}));
+    EXPECT_EQ(intersect(wide, farRight), (Box{INT_MAX - 10, 5, 10, 10}));
+    const Box frame{0, 0, 640, 480};
+    EXPECT_TRUE(intersect(farRight, frame).empty());
+    EXPECT_TRUE(intersect(Box{0, INT_MAX - 1, 10, INT_MAX}, frame).empty());
+    EXPECT_EQ(intersect(Box{INT_MIN, INT_MIN, INT_MAX, INT_MAX}, Box{-5, -5, 10, 10}),
+        (Box{-5, -5, 4, 4}));
+    EXPECT_DOUBLE_EQ(overlap(farRight, frame), 0.0);
+    EXPECT_GT(overlap(farRight, wide), 0.0);
+}
+
+TEST(BoxArithmetic, ExpandAndContainsSaturateInsteadOfWrapping)
+{
+    const Box grown = expand(Box{INT_MAX - 10, INT_MIN + 3, INT_MAX, 10}, 100);
+    EXPECT_EQ(grown.x, INT_MAX - 110);
+    EXPECT_EQ(grown.y, INT_MIN);
+    EXPECT_EQ(grown.width, INT_MAX);
+    EXPECT_EQ(grown.height, 210);
+    EXPECT_FALSE(contains(Box{0, 0, 640, 480}, Box{INT_MAX - 10, 0, 100, 10}));
+    EXPECT_TRUE(contains(Box{0, 0, INT_MAX, 10}, Box{INT_MAX - 10, 0, 10, 10}));
+    EXPECT_EQ((Box{INT_MAX - 10, 0, 100, 10}).right(), INT_MAX);
+    EXPECT_EQ((Box{0, INT_MAX, 10, INT_MAX}).bottom(), INT_MAX);
 }

@@ -2,6 +2,7 @@
 // Basic value types of the tracking core: boxes and the status a core call returns.
 #pragma once
 
+#include <climits>
 #include <string>
 #include <utility>
 
@@ -10,6 +11,8 @@ namespace cht
 
 // An axis-aligned box in pixel coordinates, 0-based; covers x..x+width-1 and y..y+height-1.
 // In the paper's notation (eq. 2) l = x, r = x + width - 1, u = y, d = y + height - 1.
+// Boxes can come from upstream ROI meta with any coordinates: the arithmetic below is done in
+// 64 bits, and a result that does not fit an int saturates at its ends instead of wrapping.
 struct Box {
     int x = 0;
     int y = 0;
@@ -18,8 +21,8 @@ struct Box {
 
     int left() const { return x; }
     int top() const { return y; }
-    int right() const { return x + width - 1; }
-    int bottom() const { return y + height - 1; }
+    int right() const { return saturate(static_cast<long long>(x) + width - 1); }
+    int bottom() const { return saturate(static_cast<long long>(y) + height - 1); }
     bool empty() const { return width <= 0 || height <= 0; }
     long long area() const { return empty() ? 0 : static_cast<long long>(width) * height; }
     double centerX() const { return x + width / 2.0; }
@@ -29,11 +32,17 @@ struct Box {
         return x == o.x && y == o.y && width == o.width && height == o.height;
     }
     bool operator!=(const Box &o) const { return !(*this == o); }
+
+    static int saturate(long long v)
+    {
+        return v > INT_MAX ? INT_MAX : v < INT_MIN ? INT_MIN : static_cast<int>(v);
+    }
 };
 
 // Intersection of two boxes (empty box with width/height 0 if they do not overlap).
 Box intersect(const Box &a, const Box &b);
-// The box grown by `by` pixels on every side (the outer rectangle of eq. 6).
+// The box grown by `by` pixels on every side (the outer rectangle of eq. 6); each field
+// saturates at the ends of int.
 Box expand(const Box &box, int by);
 // True if `inner` lies completely inside `outer`.
 bool contains(const Box &outer, const Box &inner);
