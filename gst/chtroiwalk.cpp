@@ -3,10 +3,24 @@
 #include "chtroiwalk.h"
 
 #include <algorithm>
+#include <climits>
 #include <tuple>
 
 namespace chtgst
 {
+
+namespace
+{
+// ROI meta is unsigned and comes from any upstream element: a start beyond INT_MAX is INT_MAX
+// (far off the frame, not a negative coordinate), and the extent is cut so that start + extent
+// still fits an int, which every box computation after the walk relies on.
+std::pair<int, int> span(guint start, guint extent)
+{
+    const guint s = std::min<guint>(start, INT_MAX);
+    const guint e = std::min<guint>(extent, INT_MAX - s);
+    return {static_cast<int>(s), static_cast<int>(e)};
+}
+} // namespace
 
 std::vector<RoiEntry> roisOf(GstBuffer *buffer, GQuark type)
 {
@@ -21,10 +35,10 @@ std::vector<RoiEntry> roisOf(GstBuffer *buffer, GQuark type)
         double confidence = -1.0;
         if (GstStructure *p = gst_video_region_of_interest_meta_get_param(roi, kRoiParamName))
             gst_structure_get_double(p, "confidence", &confidence);
-        out.push_back(RoiEntry{roi, roi->id, roi->roi_type,
-            cht::Box{static_cast<int>(roi->x), static_cast<int>(roi->y), static_cast<int>(roi->w),
-                static_cast<int>(roi->h)},
-            confidence});
+        const auto [x, width] = span(roi->x, roi->w);
+        const auto [y, height] = span(roi->y, roi->h);
+        out.push_back(
+            RoiEntry{roi, roi->id, roi->roi_type, cht::Box{x, y, width, height}, confidence});
     }
     return out;
 }

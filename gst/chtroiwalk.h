@@ -29,7 +29,9 @@ struct RoiEntry {
     double confidence; // from the colorhisttrack parameters; -1 when the meta carries none
 };
 
-// Every ROI meta on `buffer` whose roi_type is `type` (0 = any), in the buffer's order.
+// Every ROI meta on `buffer` whose roi_type is `type` (0 = any), in the buffer's order. The
+// unsigned coordinates become a Box whose x + width and y + height fit an int: a start past
+// INT_MAX is INT_MAX, and an extent is cut where it would pass INT_MAX.
 std::vector<RoiEntry> roisOf(GstBuffer *buffer, GQuark type = 0);
 
 // The class label of a detection: the "label" string of its first parameter structure that has

@@ -560,20 +560,24 @@ void seedTargets(GstColorHistTrack *self, State &st, const Settings &settings,
     chtgst::Outbox &out)
 {
     chtgst::TargetBoxes current = videoBoxes(st);
+    const cht::Box frame{0, 0, GST_VIDEO_INFO_WIDTH(&st.info), GST_VIDEO_INFO_HEIGHT(&st.info)};
     for (const chtgst::RoiEntry &roi : detections) {
         const bool matches = std::any_of(current.begin(), current.end(),
             [&](const auto &b) { return chtgst::iou(b.second, roi.box) >= settings.matchIou; });
-        if (matches || roi.box.empty())
+        // A detection reaching past the frame's edge starts a target on its visible part; one
+        // wholly outside starts none.
+        const cht::Box seed = cht::intersect(roi.box, frame);
+        if (matches || seed.empty())
             continue;
         const std::uint32_t id = self->priv->inbox.newId();
-        if (cht::Status s = st.tracker->add(id, view, toTracker(st, roi.box)); !s) {
+        if (cht::Status s = st.tracker->add(id, view, toTracker(st, seed)); !s) {
             out.warnings.push_back("upstream ROI not started: " + s.message());
             continue;
         }
         st.labels[id] = chtgst::classLabelOf(roi.meta);
         GST_INFO_OBJECT(self, "upstream %s ROI starts target %u at %s",
-            settings.seedRoiType.c_str(), id, cht::formatBoxList({roi.box}).c_str());
-        current.emplace_back(id, roi.box);
+            settings.seedRoiType.c_str(), id, cht::formatBoxList({seed}).c_str());
+        current.emplace_back(id, seed);
     }
 }
 

@@ -203,10 +203,19 @@ public:
 
     void rect(const cht::Box &b, const Rgb &c, int thickness)
     {
+        // The corners in 64 bits, clamped to the frame grown by more than the line's width: a
+        // box from ROI meta may reach 2^31, and what lies outside is not drawn anyway.
+        const long long margin = thickness < 0 ? 1 : thickness + 1;
+        auto clampX
+            = [&](long long v) { return std::clamp<long long>(v, -margin, width_ + margin); };
+        auto clampY
+            = [&](long long v) { return std::clamp<long long>(v, -margin, height_ + margin); };
+        const long long x0 = clampX(b.x), y0 = clampY(b.y);
+        const long long x1 = clampX(static_cast<long long>(b.x) + b.width - 1);
+        const long long y1 = clampY(static_cast<long long>(b.y) + b.height - 1);
         forEachPlane(c, [&](cv::Mat &m, const cv::Scalar &s, double scale) {
-            const cv::Point p0(static_cast<int>(b.x * scale), static_cast<int>(b.y * scale));
-            const cv::Point p1(static_cast<int>((b.x + b.width - 1) * scale),
-                static_cast<int>((b.y + b.height - 1) * scale));
+            const cv::Point p0(static_cast<int>(x0 * scale), static_cast<int>(y0 * scale));
+            const cv::Point p1(static_cast<int>(x1 * scale), static_cast<int>(y1 * scale));
             cv::rectangle(m, p0, p1, s,
                 thickness < 0 ? cv::FILLED : std::max(1, static_cast<int>(thickness * scale)));
         });
@@ -422,6 +431,8 @@ static GstFlowReturn gst_weight_overlay_transform_frame_ip(
 
     if (s.drawBoxes) {
         for (const Entry &e : boxes) {
+            if (cht::intersect(e.box, bounds).empty())
+                continue; // off the frame: neither the box nor a label pushed into view
             const Rgb c = idColor(e.id);
             canvas.rect(e.box, c, 2);
             char label[48];

@@ -228,6 +228,41 @@ TEST(Tagging, DetectionMatchingNoTargetStartsOne)
     gst_harness_teardown(h);
 }
 
+// A detector's ROI meta is unsigned: x or width near 2^31 must neither overflow (UBSan: intersect
+// from seedTargets) nor start a target off the frame; a box reaching far past the frame's edge
+// starts one clipped to the frame. Defect: the wide box was refused and no target started.
+TEST(Tagging, DetectionNearTheEndsOfIntIsClippedOrIgnored)
+{
+    cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 12, 2, 11));
+    const std::string launch = "colorhisttrack name=t seed-roi-type=person search-radius=16 roi=\""
+        + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str());
+    GstElement *tracker = trackerOf(h);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    GstBuffer *in = frameBuffer(gen, 1, PixelFormat::RGB);
+    gst_buffer_add_video_region_of_interest_meta(in, "person", 2147483600u, 10, 100, 20);
+    gst_buffer_add_video_region_of_interest_meta(in, "person", 10, 2147483600u, 20, 100);
+    gst_buffer_add_video_region_of_interest_meta(in, "person", 4294967200u, 10, 200, 20);
+    gst_buffer_unref(gst_harness_push_and_pull(h, in));
+    guint count = 0;
+    g_object_get(tracker, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 1u); // nothing started off the frame
+    const Box other = gen.truth(1, 2);
+    in = frameBuffer(gen, 2, PixelFormat::RGB);
+    gst_buffer_add_video_region_of_interest_meta(in, "person", static_cast<guint>(other.x),
+        static_cast<guint>(other.y), 2147483647u, static_cast<guint>(other.height));
+    GstBuffer *out = gst_harness_push_and_pull(h, in);
+    g_object_get(tracker, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 2u);
+    const GstChtTrackMeta *seeded = trackMeta(out, 2);
+    ASSERT_NE(seeded, nullptr);
+    EXPECT_EQ(seeded->x, other.x);
+    EXPECT_EQ(seeded->x + seeded->width, 320);
+    gst_buffer_unref(out);
+    gst_object_unref(tracker);
+    gst_harness_teardown(h);
+}
+
 TEST(Tagging, WeakOverlapBelowMatchIouIsNotTaggedAndStartsATarget)
 {
     cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 12, 1, 11));

@@ -227,6 +227,43 @@ TEST(WeightOverlay, BoxesFromRoiMetaAloneWithStableIdColours)
     gst_harness_teardown(h);
 }
 
+// Upstream ROI meta is unsigned; x or width near 2^31 must draw nothing for a box off the frame.
+// Defect: b.x + b.width - 1 overflowed int (UBSan), the wrapped right edge made cv::rectangle
+// draw the box's top and bottom edges across the whole frame, and the label was pushed in.
+TEST(WeightOverlay, RoiMetaNearTheEndsOfIntDrawsNothingOffTheFrame)
+{
+    GstHarness *h = gst_harness_new("weightoverlay");
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::RGB, 160, 120).c_str());
+    struct Hostile {
+        guint x, y, w, h;
+    };
+    for (const Hostile &r : {Hostile{2147483600u, 10, 100, 20}, Hostile{10, 2147483600u, 20, 100},
+             Hostile{4294967200u, 10, 200, 20}, Hostile{200, 10, 2147483647u, 20}}) {
+        GstBuffer *in = gst_buffer_new_allocate(nullptr, GST_ROUND_UP_4(160 * 3) * 120, nullptr);
+        gst_buffer_memset(in, 0, 40, gst_buffer_get_size(in));
+        const std::vector<std::uint8_t> before = bytesOf(in);
+        GstVideoRegionOfInterestMeta *m
+            = gst_buffer_add_video_region_of_interest_meta(in, "object", r.x, r.y, r.w, r.h);
+        m->id = 1;
+        GstBuffer *out = gst_harness_push_and_pull(h, in);
+        EXPECT_EQ(bytesOf(out) == before, true) << r.x << "," << r.y << "," << r.w << "," << r.h;
+        gst_buffer_unref(out);
+    }
+    // A box that starts in the frame and is 2^31 - 1 wide is drawn, clipped to the frame.
+    GstBuffer *in = gst_buffer_new_allocate(nullptr, GST_ROUND_UP_4(160 * 3) * 120, nullptr);
+    gst_buffer_memset(in, 0, 40, gst_buffer_get_size(in));
+    GstVideoRegionOfInterestMeta *m
+        = gst_buffer_add_video_region_of_interest_meta(in, "object", 20, 60, 2147483647u, 30);
+    m->id = 1;
+    GstBuffer *out = gst_harness_push_and_pull(h, in);
+    const std::vector<std::uint8_t> px = bytesOf(out);
+    const int stride = GST_ROUND_UP_4(160 * 3);
+    EXPECT_EQ(px[static_cast<std::size_t>(75) * stride + 20 * 3], 255); // left edge, id 1's red
+    EXPECT_EQ(px[static_cast<std::size_t>(75) * stride + 100 * 3], 40); // inside: untouched
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+}
+
 TEST(WeightOverlay, GridHighlightsTheTargetsTile)
 {
     auto spec = smallScene();
