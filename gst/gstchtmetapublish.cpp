@@ -19,7 +19,9 @@
  * `method` chooses where the lines go: `stdout` (the default), `file` (`location`, truncated
  * on start) or `udp` (one datagram per frame to `host`:`port`; a datagram the network cannot
  * take now is dropped and counted in `frames-dropped`). A file or stdout that cannot be
- * written is an error; a missing location, an unknown host or an unset port fail the start.
+ * written is an error; a missing location, an unknown host, an unset port, a `location` that
+ * is a FIFO with no reader (start the reader first) and a closed standard output fail the
+ * start, which never waits.
  *
  * ## Example launch line
  * |[
@@ -41,9 +43,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <fcntl.h>
 #include <mutex>
 #include <string>
 #include <type_traits>
+#include <unistd.h>
 #include <variant>
 
 #include "gstchttrackmeta.h"
@@ -312,6 +316,31 @@ std::string frameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
     return line;
 }
 
+// Opens (creates, truncates) `path` for writing without ever blocking in open(): a FIFO with no
+// reader fails at once with ENXIO instead of waiting for one (fopen would wait forever, and so
+// would the application's set_state). Writes then block as on any file. Returns nullptr with
+// errno set and `call` naming the call that failed.
+FILE *openForWriting(const std::string &path, const char **call)
+{
+    *call = "open()";
+    const int fd
+        = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NONBLOCK | O_CLOEXEC, 0666);
+    if (fd < 0)
+        return nullptr;
+    const int flags = fcntl(fd, F_GETFL);
+    FILE *file = nullptr;
+    if (flags < 0 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) < 0)
+        *call = "fcntl()";
+    else if (!(file = fdopen(fd, "w")))
+        *call = "fdopen()";
+    if (!file) {
+        const int err = errno;
+        ::close(fd);
+        errno = err;
+    }
+    return file;
+}
+
 void closeOutput(State &st)
 {
     if (st.file && st.method == GST_CHT_META_PUBLISH_METHOD_FILE)
@@ -337,6 +366,7 @@ static gboolean gst_cht_meta_publish_start(GstBaseTransform *trans)
     st.method = s.method;
     self->priv->published = 0;
     self->priv->dropped = 0;
+    const char *call = nullptr;
     switch (s.method) {
     case GST_CHT_META_PUBLISH_METHOD_FILE:
         if (s.location.empty()) {
@@ -344,20 +374,38 @@ static gboolean gst_cht_meta_publish_start(GstBaseTransform *trans)
                 ("method=file needs the location property"));
             return FALSE;
         }
-        st.file = fopen(s.location.c_str(), "we");
+        st.file = openForWriting(s.location, &call);
         if (!st.file) {
             const int err = errno;
-            GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
-                ("Could not open file \"%s\" for writing.", s.location.c_str()),
-                ("fopen(): %s", g_strerror(err)));
+            if (err == ENXIO)
+                GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
+                    ("Could not open file \"%s\" for writing: it is a FIFO with no reader.",
+                        s.location.c_str()),
+                    ("%s: %s (start the reader first)", call, g_strerror(err)));
+            else
+                GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
+                    ("Could not open file \"%s\" for writing.", s.location.c_str()),
+                    ("%s: %s", call, g_strerror(err)));
             return FALSE;
         }
         st.where = s.location;
         break;
-    case GST_CHT_META_PUBLISH_METHOD_STDOUT:
+    case GST_CHT_META_PUBLISH_METHOD_STDOUT: {
+        // A closed fd 1 is refused now: the next descriptor the process opens gets number 1,
+        // and the lines would go into it (a socket, a pipe of someone else's) without an error.
+        const int flags = fcntl(STDOUT_FILENO, F_GETFL);
+        if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY) {
+            const int err = flags < 0 ? errno : EBADF;
+            GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
+                ("Could not write to standard output: file descriptor 1 is %s.",
+                    flags < 0 ? "closed" : "open for reading only"),
+                ("fcntl(1, F_GETFL): %s; use method=file or method=udp", g_strerror(err)));
+            return FALSE;
+        }
         st.file = stdout;
         st.where = "stdout";
         break;
+    }
     case GST_CHT_META_PUBLISH_METHOD_UDP: {
         if (s.port <= 0) {
             GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("No UDP port set."),

@@ -1,17 +1,24 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // chtmetapublish in a GstHarness: the exact JSON line for known metas (tracking meta, ROI meta,
 // neither), to a file and over real UDP on loopback, and every bad output refused by name.
+#include <fcntl.h>
 #include <gio/gio.h>
 #include <gst/check/gstharness.h>
 #include <gst/gst.h>
 #include <gst/video/gstvideometa.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gstchttrackmeta.h"
@@ -285,6 +292,99 @@ TEST(ChtMetaPublish, WriteFailureIsAnError)
     gst_message_unref(msg);
     gst_harness_teardown(h);
     gst_object_unref(bus);
+}
+
+// Defect: fopen() of a FIFO with no reader blocks until one comes, so start() and the
+// application's set_state never returned. The watchdog opens a reader after 5 s to unblock a
+// hanging open, so the test fails instead of hanging.
+TEST(ChtMetaPublish, FifoWithoutReaderFailsTheStartAtOnce)
+{
+    const std::string fifo = tempPath("fifo");
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    std::mutex mutex;
+    std::condition_variable done;
+    bool finished = false;
+    std::atomic<bool> rescued{false};
+    int rescuer = -1;
+    std::thread watchdog([&] {
+        std::unique_lock<std::mutex> lock(mutex);
+        if (!done.wait_for(lock, std::chrono::seconds(5), [&] { return finished; })) {
+            rescued = true;
+            rescuer = open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+        }
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string text = startFails(
+        "method=file location=" + fifo, GST_RESOURCE_ERROR, GST_RESOURCE_ERROR_OPEN_WRITE);
+    const double seconds
+        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        finished = true;
+    }
+    done.notify_all();
+    watchdog.join();
+    if (rescuer >= 0)
+        close(rescuer);
+    EXPECT_FALSE(rescued) << "start() blocked in open() until the watchdog opened a reader";
+    EXPECT_LT(seconds, 2.0);
+    EXPECT_NE(text.find("\"" + fifo + "\""), std::string::npos) << text;
+    EXPECT_NE(text.find("no reader"), std::string::npos) << text;
+    unlink(fifo.c_str());
+}
+
+// A FIFO that has a reader still gets every line.
+TEST(ChtMetaPublish, FifoWithAReaderGetsTheLines)
+{
+    const std::string fifo = tempPath("fifo-read");
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const int reader = open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(reader, 0);
+    GstHarness *h = publisher("chtmetapublish method=file location=" + fifo);
+    EXPECT_EQ(gst_harness_push(h, frameWithTracks()), GST_FLOW_OK);
+    char buf[4096];
+    const ssize_t n = read(reader, buf, sizeof buf);
+    ASSERT_GT(n, 0);
+    EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)), std::string(kTrackLine) + "\n");
+    gst_harness_teardown(h);
+    close(reader);
+    unlink(fifo.c_str());
+}
+
+// Defect: with fd 1 closed, method=stdout started, and its lines went to whatever the process
+// opened next under fd 1 (a socket, the bus's eventfd) with exit status 0.
+TEST(ChtMetaPublish, ClosedStdoutFailsTheStart)
+{
+    GstElement *pipeline = gst_pipeline_new(nullptr);
+    GstElement *element = gst_element_factory_make("chtmetapublish", nullptr);
+    ASSERT_NE(element, nullptr);
+    gst_util_set_object_arg(G_OBJECT(element), "method", "stdout");
+    gst_bin_add(GST_BIN(pipeline), element);
+    GstBus *bus = gst_element_get_bus(pipeline);
+    fflush(stdout);
+    const int saved = dup(STDOUT_FILENO);
+    ASSERT_GE(saved, 0);
+    close(STDOUT_FILENO);
+    const GstStateChangeReturn ret = gst_element_set_state(pipeline, GST_STATE_PAUSED);
+    // Nothing may print before fd 1 is back: gtest writes its failures there.
+    dup2(saved, STDOUT_FILENO);
+    close(saved);
+    EXPECT_EQ(ret, GST_STATE_CHANGE_FAILURE);
+    GstMessage *msg = gst_bus_timed_pop_filtered(bus, 5 * GST_SECOND, GST_MESSAGE_ERROR);
+    ASSERT_NE(msg, nullptr);
+    GError *err = nullptr;
+    gchar *debug = nullptr;
+    gst_message_parse_error(msg, &err, &debug);
+    EXPECT_TRUE(g_error_matches(err, GST_RESOURCE_ERROR, GST_RESOURCE_ERROR_OPEN_WRITE))
+        << err->message;
+    EXPECT_NE(std::string(err->message).find("standard output"), std::string::npos) << err->message;
+    EXPECT_NE(std::string(debug ? debug : "").find(g_strerror(EBADF)), std::string::npos) << debug;
+    g_error_free(err);
+    g_free(debug);
+    gst_message_unref(msg);
+    gst_object_unref(bus);
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(pipeline);
 }
 
 } // namespace
