@@ -13,7 +13,8 @@
  * a target it sends `lost-action`'s byte. The device is set to raw 8N1 at `baud-rate` when it
  * is a terminal; a pseudo-terminal, a FIFO or a plain file works too. Writes never block: a
  * byte the device cannot take now is dropped and counted. A device that vanishes while
- * playing gives a warning and is reopened when it returns.
+ * playing gives a warning and is reopened when it returns; one that reopens but keeps failing
+ * (`/dev/full`) warns once, then at most every 10 seconds with the number of failures since.
  *
  * ## Example launch line
  * |[
@@ -57,6 +58,9 @@ constexpr guint kDefaultLostValue = 0;
 constexpr gboolean kDefaultPostMessages = FALSE;
 // How often a vanished device is looked for again.
 constexpr GstClockTime kReopenInterval = 200 * GST_MSECOND;
+// A device that reopens but keeps failing (/dev/full, a wedged adapter) warns once, then at
+// most once per this interval, with the number of failures the warning stands for.
+constexpr GstClockTime kVanishedWarningInterval = 10 * GST_SECOND;
 
 enum {
     PROP_0,
@@ -94,7 +98,10 @@ struct Settings {
 struct State {
     int fd = -1;
     bool vanished = false;
+    bool reopened = false; // reopened after vanishing, and no write has worked since
     GstClockTime lastReopen = GST_CLOCK_TIME_NONE;
+    GstClockTime lastVanishedWarning = GST_CLOCK_TIME_NONE; // none since the device last worked
+    guint64 unwarnedVanishes = 0; // failures since the last warning
     std::string openedPath;
     guint64 written = 0;
     guint64 dropped = 0;
@@ -336,7 +343,7 @@ static GstFlowReturn gst_tile_servo_render(GstBaseSink *sink, GstBuffer *buf)
             if (fd >= 0) {
                 st.fd = fd;
                 st.vanished = false;
-                info = "serial device \"" + s.device + "\" is back";
+                st.reopened = true; // "is back" once a write works
             }
         }
         if (st.fd < 0) {
@@ -346,6 +353,12 @@ static GstFlowReturn gst_tile_servo_render(GstBaseSink *sink, GstBuffer *buf)
             if (n == 1) {
                 ++st.written;
                 st.lastByte = byte;
+                if (st.reopened) {
+                    info = "serial device \"" + s.device + "\" is back";
+                    st.reopened = false;
+                    st.lastVanishedWarning = GST_CLOCK_TIME_NONE;
+                    st.unwarnedVanishes = 0;
+                }
             } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
                 ++st.dropped; // the line is busy: drop, never queue without bound
             } else {
@@ -355,8 +368,17 @@ static GstFlowReturn gst_tile_servo_render(GstBaseSink *sink, GstBuffer *buf)
                 st.fd = -1;
                 st.vanished = true;
                 st.lastReopen = now;
-                warning = "serial device \"" + s.device + "\" vanished (write(): " + g_strerror(err)
-                    + "); reopening it when it returns";
+                ++st.unwarnedVanishes;
+                if (st.lastVanishedWarning == GST_CLOCK_TIME_NONE
+                    || now - st.lastVanishedWarning >= kVanishedWarningInterval) {
+                    warning = "serial device \"" + s.device + "\" vanished (write(): "
+                        + g_strerror(err) + "); reopening it when it returns";
+                    if (st.lastVanishedWarning != GST_CLOCK_TIME_NONE)
+                        warning += " (" + std::to_string(st.unwarnedVanishes)
+                            + " failed writes after reopening since the last warning)";
+                    st.lastVanishedWarning = now;
+                    st.unwarnedVanishes = 0;
+                }
             }
         }
         if (s.postMessages)

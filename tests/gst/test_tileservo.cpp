@@ -286,6 +286,46 @@ TEST(TileServo, VanishedDeviceWarnsAndIsReopened)
     std::filesystem::remove_all(dir);
 }
 
+// /dev/full opens every time and fails every write (ENOSPC). Defect: one "vanished ...
+// reopening" warning per reopen interval (14 in 3 s); now the first, then at most one per
+// interval of warnings saying how many failures it stands for, and no "is back" before a write
+// works.
+TEST(TileServo, DeviceThatKeepsFailingWarnsOnceNotEveryReopen)
+{
+    GstHarness *h = servoHarness("device=/dev/full");
+    GstElement *servo = servoOf(h);
+    BusWatch bus(servo);
+    const Box centre{170, 134, 20, 20};
+    for (int n = 0; n < 8; ++n) {
+        EXPECT_EQ(gst_harness_push(h, roiBuffer({{1, centre}}, n)), GST_FLOW_OK);
+        g_usleep(210 * 1000); // past the 200 ms reopen interval: every push reopens
+    }
+    int vanished = 0, back = 0;
+    for (GstMessage *m : bus.drain()) {
+        GError *err = nullptr;
+        gchar *debug = nullptr;
+        if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_WARNING)
+            gst_message_parse_warning(m, &err, &debug);
+        else if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_INFO)
+            gst_message_parse_info(m, &err, &debug);
+        if (err) {
+            vanished += std::string(err->message).find("vanished") != std::string::npos;
+            back += std::string(err->message).find("is back") != std::string::npos;
+            g_error_free(err);
+            g_free(debug);
+        }
+        gst_message_unref(m);
+    }
+    EXPECT_EQ(vanished, 1);
+    EXPECT_EQ(back, 0);
+    guint64 written = 0, dropped = 0;
+    g_object_get(servo, "bytes-written", &written, "bytes-dropped", &dropped, nullptr);
+    EXPECT_EQ(written, 0u);
+    EXPECT_EQ(dropped, 8u);
+    gst_object_unref(servo);
+    gst_harness_teardown(h);
+}
+
 TEST(TileServo, FullLineDropsAndCountsInsteadOfBlocking)
 {
     const std::string fifo
