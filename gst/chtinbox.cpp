@@ -140,9 +140,35 @@ std::uint32_t CommandInbox::add(
             return 0;
         }
     }
+    if (expectedTargets() >= maxTargets_) {
+        if (problem)
+            *problem = "max-targets (" + std::to_string(maxTargets_)
+                + ") targets are tracked or queued already";
+        return 0;
+    }
     const std::uint32_t id = nextId_++;
     queue_.push_back(Command{Command::Kind::Add, id, request, origin});
     return id;
+}
+
+void CommandInbox::setMaxTargets(std::size_t maxTargets)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    maxTargets_ = maxTargets;
+}
+
+std::size_t CommandInbox::expectedTargets() const
+{
+    std::size_t n = replacing_ ? replacement_.size() : published_.size();
+    for (const Command &c : queue_) {
+        if (c.kind == Command::Kind::Clear)
+            n = 0;
+        else if (c.kind == Command::Kind::Add)
+            ++n;
+        else if (n > 0)
+            --n;
+    }
+    return n;
 }
 
 bool CommandInbox::remove(std::uint32_t id, const std::string &origin)

@@ -5,6 +5,7 @@
 // frame to be tracked.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -56,9 +57,13 @@ public:
     // them, and nothing is learned for a replacement that was replaced before a frame came.
     void replace(std::vector<BoxRequest> boxes, const std::string &origin = "roi");
     void replace(const std::vector<cht::Box> &boxes, const std::string &origin = "roi");
-    // Queues a new target; returns its id, or 0 with `problem` set when the box is empty or
-    // (once a frame has been seen) lies outside the frame.
+    // Queues a new target; returns its id, or 0 with `problem` set when the box is empty,
+    // (once a frame has been seen) lies outside the frame, or the targets present and queued
+    // already reach the max-targets bound.
     std::uint32_t add(const BoxRequest &box, const std::string &origin, std::string *problem);
+    // The max-targets bound add() checks. The element checks it again when it applies the
+    // commands (a drag is only checked there, and a queued removal may not take place).
+    void setMaxTargets(std::size_t maxTargets);
     // Queues the removal of target `id`; false when no such target exists or waits.
     bool remove(std::uint32_t id, const std::string &origin);
     void clear(const std::string &origin);
@@ -90,7 +95,11 @@ private:
     std::uint32_t nextId_ = 1; // ids count up from 1 and are never reused within a stream
     TargetBoxes published_;
     int frameWidth_ = 0, frameHeight_ = 0;
+    std::size_t maxTargets_ = SIZE_MAX;
     Drag drag_;
+
+    // The targets there will be once the queue is applied (mutex_ held).
+    std::size_t expectedTargets() const;
 };
 
 } // namespace chtgst

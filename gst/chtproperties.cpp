@@ -330,13 +330,21 @@ std::vector<PropertyRow> buildTable()
             "Width in pixels of the downscaled frame the targets are tracked in (boxes in and "
             "out stay in the video's pixels; pixel settings such as search-radius are in the "
             "tracker's); 0 = the video's width, or the aspect ratio's when only tracker-height "
-            "is set; above the video's width = the video's width",
+            "is set; above the video's width = the video's width; below 32 = 32 (or the "
+            "video's width if smaller), with a warning",
             CHT_FIELD(trackerWidth), 0, G_MAXINT),
         uintRow("tracker-height", "Tracker height",
             "Height in pixels of the downscaled frame the targets are tracked in; 0 = the "
             "video's height, or the aspect ratio's when only tracker-width is set; above the "
-            "video's height = the video's height",
+            "video's height = the video's height; below 32 = 32 (or the video's height if "
+            "smaller), with a warning",
             CHT_FIELD(trackerHeight), 0, G_MAXINT),
+        uintRow("max-targets", "Max targets",
+            "Most targets tracked at once (each costs its models and search buffers, about "
+            "0.6 MB at 640x480 RGB, and its share of the frame time); roi boxes, add-target "
+            "calls, mouse drags, commands and upstream seeds beyond it are refused with a "
+            "warning",
+            CHT_FIELD(maxTargets), 1, G_MAXINT),
     };
 }
 

@@ -15,6 +15,12 @@
 namespace chtgst
 {
 
+// The smallest processing resolution per side, in pixels (or the video's side when it is
+// smaller): below it a target's box shrinks to a pixel or two and comes back as a meaningless
+// box, up to the whole frame.
+inline constexpr guint kMinTrackerSide = 32;
+inline constexpr guint kDefaultMaxTargets = 256;
+
 // What the properties say. set_property writes it under the element's settings lock; the
 // streaming thread copies it once per frame. The defaults are the core's (TrackerParams{}).
 struct Settings {
@@ -27,9 +33,12 @@ struct Settings {
     double matchIou = 0.3; // an upstream seed-roi-type box is a target's at this IoU or more
     bool fingerprintMeta = true;
     // The processing resolution: 0 = the video's; one of them 0 = the other's aspect ratio;
-    // a value above the video's size is clamped to it.
+    // a value above the video's size is clamped to it, one below kMinTrackerSide raised to it.
     guint trackerWidth = 0;
     guint trackerHeight = 0;
+    // Targets tracked at once; commands and seeds beyond it are refused with a warning (each
+    // target costs its histograms and search buffers: ~0.6 MB at 640x480 RGB).
+    guint maxTargets = kDefaultMaxTargets;
 };
 
 // One property: its name, nick and blurb, and functions that build its GParamSpec (range and

@@ -21,11 +21,13 @@
  * video window (right-click on a box removes it), or ROI meta from upstream whose type is
  * `seed-roi-type` (a detector): such a detection that matches a tracked target (IoU at least
  * `match-iou`, one to one, best first) is tagged with the target's id, state and confidence
- * instead of the target getting a second ROI meta, and lends it its class label.
+ * instead of the target getting a second ROI meta, and lends it its class label. At most
+ * `max-targets` targets are tracked at once; what would start more is refused with a warning.
  *
  * With `tracker-width` / `tracker-height` the targets are tracked on a downscaled copy of each
- * frame; every box going in or coming out stays in the video's pixels. `roi` also takes boxes
- * normalised to the frame, and messages carry each box normalised too (`box-normalized`).
+ * frame (at least 32 pixels a side); every box going in or coming out stays in the video's
+ * pixels. `roi` also takes boxes normalised to the frame, and messages carry each box
+ * normalised too (`box-normalized`).
  *
  * A target that stays unlike its model is lost: it gets no ROI meta, its model is frozen,
  * a bounded coarse search looks for it, and `target-lost` / `target-reacquired` messages mark the
@@ -103,6 +105,7 @@ struct State {
     cht::DownscaledImage scaled;
     bool videoResized = false; // set_caps saw a new size; the next frame rescales
     std::string sizeNote; // the last clamping of tracker-width / tracker-height warned about
+    bool seedsCapped = false; // warned that max-targets stops upstream seeds (until below it)
     // Each target's class label, from the upstream detection that started or last matched it.
     std::map<std::uint32_t, std::string> labels;
 
@@ -180,6 +183,16 @@ void postEarlyWarnings(GstColorHistTrack *self)
         postWarning(self, w);
 }
 
+// `text` cut to its first `keep` characters plus how much was left out, for messages that echo
+// what a client sent (a malformed roi of a million boxes is 8 MB).
+std::string shortened(const std::string &text, std::size_t keep)
+{
+    if (text.size() <= keep + 32)
+        return text;
+    return text.substr(0, keep) + "... (" + std::to_string(text.size() - keep)
+        + " more characters)";
+}
+
 // A new stream: ids from 1, nothing tracked, the roi property's boxes queued again.
 void resetStream(GstColorHistTrack *self)
 {
@@ -203,6 +216,7 @@ static void gst_color_hist_track_qos_set(GObject *object, GParamSpec *, gpointer
 static void gst_color_hist_track_init(GstColorHistTrack *self)
 {
     self->priv = new GstColorHistTrackPrivate();
+    self->priv->inbox.setMaxTargets(self->priv->settings.maxTargets);
     gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
     // Never passthrough: the element adds metadata to every buffer.
     gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), FALSE);
@@ -231,7 +245,7 @@ static void gst_color_hist_track_set_property(
         auto boxes = chtgst::parseRoi(roi, &error);
         if (!boxes) {
             warnSettings(self,
-                "Ignoring roi \"" + roi + "\": " + error
+                "Ignoring roi \"" + shortened(roi, 80) + "\": " + shortened(error, 160)
                     + " (expected \"x,y,width,height\" boxes separated by ';', all in pixels "
                       "or all normalised: 0..1 with a decimal point).");
             return;
@@ -242,7 +256,7 @@ static void gst_color_hist_track_set_property(
             priv->roi = roi;
             priv->inbox.replace(std::move(*boxes));
         }
-        GST_INFO_OBJECT(self, "roi set to \"%s\" (%zu boxes)", roi.c_str(), count);
+        GST_INFO_OBJECT(self, "roi set to \"%s\" (%zu boxes)", shortened(roi, 200).c_str(), count);
         return;
     }
     const chtgst::PropertyRow *row = chtgst::propertyRow(prop_id, PROP_FIRST_ROW);
@@ -253,6 +267,7 @@ static void gst_color_hist_track_set_property(
     {
         std::lock_guard<std::mutex> lock(priv->settingsMutex);
         row->set(priv->settings, value);
+        priv->inbox.setMaxTargets(priv->settings.maxTargets);
     }
     GST_DEBUG_OBJECT(self, "property %s changed", pspec->name);
 }
@@ -442,8 +457,9 @@ void applySettings(
 }
 
 // The processing resolution for a video of vw x vh: tracker-width / tracker-height, 0 = the
-// video's (or, when only the other is set, the aspect ratio's), clamped to the video's size;
-// `note` says what was clamped ("" when nothing).
+// video's (or, when only the other is set, the aspect ratio's), clamped to the video's size
+// and raised to kMinTrackerSide (or the video's side, when smaller); `note` says what was
+// clamped ("" when nothing).
 std::pair<int, int> trackerSize(const Settings &settings, int vw, int vh, std::string *note)
 {
     note->clear();
@@ -461,6 +477,20 @@ std::pair<int, int> trackerSize(const Settings &settings, int vw, int vh, std::s
         h = std::max<long>(1, std::lround(static_cast<double>(vh) * w / vw));
     else if (w == 0)
         w = std::max<long>(1, std::lround(static_cast<double>(vw) * h / vh));
+    const long minW = std::min<long>(chtgst::kMinTrackerSide, vw);
+    const long minH = std::min<long>(chtgst::kMinTrackerSide, vh);
+    if (w < minW || h < minH) {
+        const long rw = std::max(w, minW), rh = std::max(h, minH);
+        if (!note->empty())
+            *note += "; ";
+        *note += "tracking at " + std::to_string(w) + "x" + std::to_string(h)
+            + " would shrink a box to a pixel or two: raised to " + std::to_string(rw) + "x"
+            + std::to_string(rh) + " (tracker-width/height " + std::to_string(settings.trackerWidth)
+            + "x" + std::to_string(settings.trackerHeight) + "; the minimum is "
+            + std::to_string(chtgst::kMinTrackerSide) + " pixels a side)";
+        w = rw;
+        h = rh;
+    }
     return {static_cast<int>(w), static_cast<int>(h)};
 }
 
@@ -524,10 +554,12 @@ const cht::ImageView *trackerView(State &st, const cht::ImageView &view, chtgst:
 }
 
 // Applies the inbox's commands (boxes in the video's pixels, or normalised to it).
-void applyCommands(
-    GstColorHistTrack *self, State &st, const cht::ImageView &view, chtgst::Outbox &out)
+void applyCommands(GstColorHistTrack *self, State &st, const Settings &settings,
+    const cht::ImageView &view, chtgst::Outbox &out)
 {
     const int vw = GST_VIDEO_INFO_WIDTH(&st.info), vh = GST_VIDEO_INFO_HEIGHT(&st.info);
+    std::size_t overMax = 0;
+    std::string overMaxOrigins;
     for (const Command &c : self->priv->inbox.take()) {
         switch (c.kind) {
         case Command::Kind::Clear:
@@ -540,6 +572,12 @@ void applyCommands(
             st.labels.erase(c.id);
             break;
         case Command::Kind::Add: {
+            if (st.tracker->size() >= settings.maxTargets) {
+                if (overMaxOrigins.find(c.origin) == std::string::npos)
+                    overMaxOrigins += (overMaxOrigins.empty() ? "" : ", ") + c.origin;
+                ++overMax;
+                break;
+            }
             const cht::Box box = c.box.toPixels(vw, vh);
             if (cht::Status s = st.tracker->add(c.id, view, toTracker(st, box)); s)
                 GST_INFO_OBJECT(self, "target %u started at %s (%s)", c.id,
@@ -551,6 +589,11 @@ void applyCommands(
         }
         }
     }
+    // One warning for the lot: a roi of 10,000 boxes is one mistake, not 9,744.
+    if (overMax > 0)
+        out.warnings.push_back(std::to_string(overMax) + " target(s) from " + overMaxOrigins
+            + " not started: max-targets is " + std::to_string(settings.maxTargets)
+            + " and that many are tracked");
 }
 
 // Upstream ROIs of seed-roi-type (a detector's boxes) that match no target (IoU with every
@@ -561,6 +604,8 @@ void seedTargets(GstColorHistTrack *self, State &st, const Settings &settings,
 {
     chtgst::TargetBoxes current = videoBoxes(st);
     const cht::Box frame{0, 0, GST_VIDEO_INFO_WIDTH(&st.info), GST_VIDEO_INFO_HEIGHT(&st.info)};
+    if (st.tracker->size() < settings.maxTargets)
+        st.seedsCapped = false;
     for (const chtgst::RoiEntry &roi : detections) {
         const bool matches = std::any_of(current.begin(), current.end(),
             [&](const auto &b) { return chtgst::iou(b.second, roi.box) >= settings.matchIou; });
@@ -569,6 +614,15 @@ void seedTargets(GstColorHistTrack *self, State &st, const Settings &settings,
         const cht::Box seed = cht::intersect(roi.box, frame);
         if (matches || seed.empty())
             continue;
+        if (st.tracker->size() >= settings.maxTargets) {
+            // A detector sends its boxes every frame: one warning until there is room again.
+            if (!st.seedsCapped)
+                out.warnings.push_back("upstream " + settings.seedRoiType
+                    + " ROIs start no more targets: max-targets is "
+                    + std::to_string(settings.maxTargets) + " and that many are tracked");
+            st.seedsCapped = true;
+            break;
+        }
         const std::uint32_t id = self->priv->inbox.newId();
         if (cht::Status s = st.tracker->add(id, view, toTracker(st, seed)); !s) {
             out.warnings.push_back("upstream ROI not started: " + s.message());
@@ -656,7 +710,7 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         out.post(GST_ELEMENT(self));
         return GST_FLOW_OK;
     }
-    applyCommands(self, st, *tracked, out);
+    applyCommands(self, st, settings, *tracked, out);
     const std::vector<chtgst::RoiEntry> detections = settings.seedRoiType.empty()
         ? std::vector<chtgst::RoiEntry>{}
         : chtgst::roisOf(buf, g_quark_from_string(settings.seedRoiType.c_str()));

@@ -312,6 +312,107 @@ TEST(ColorHistTrack, MalformedRoiIsRefusedWithAWarning)
     gst_harness_teardown(h);
 }
 
+// Defect: a malformed roi of a million boxes gave an 8 MB warning that echoed it whole.
+TEST(ColorHistTrack, MalformedHugeRoiGivesAShortWarning)
+{
+    GstElement *t = gst_element_factory_make("colorhisttrack", nullptr);
+    ASSERT_NE(t, nullptr);
+    BusWatch bus(t);
+    std::string roi;
+    roi.reserve(9'000'000);
+    for (int i = 0; i < 1'000'000; ++i)
+        roi += "1,1,4,4;";
+    roi += "1,1,4"; // box 1,000,001 is malformed
+    g_object_set(t, "roi", roi.c_str(), nullptr);
+    std::vector<std::string> texts;
+    for (GstMessage *m : bus.drain()) {
+        if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_WARNING) {
+            GError *err = nullptr;
+            gchar *debug = nullptr;
+            gst_message_parse_warning(m, &err, &debug);
+            texts.emplace_back(err->message);
+            g_error_free(err);
+            g_free(debug);
+        }
+        gst_message_unref(m);
+    }
+    ASSERT_EQ(texts.size(), 1u);
+    EXPECT_LT(texts[0].size(), 600u);
+    EXPECT_NE(texts[0].find("box 1000001"), std::string::npos) << texts[0];
+    EXPECT_NE(texts[0].find("more characters"), std::string::npos) << texts[0];
+    gst_object_unref(t);
+}
+
+// Defect: nothing bounded the targets (10,000 cost 2.1 GB and 20 s a frame, with no warning).
+// max-targets bounds every way in: roi, add-target and upstream seeds, one warning each.
+TEST(ColorHistTrack, MaxTargetsBoundsEveryWayIn)
+{
+    auto gen = scene(2);
+    GstHarness *h
+        = makeHarness("colorhisttrack name=t max-targets=3 seed-roi-type=person search-radius=8",
+            PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    std::vector<Box> boxes;
+    for (int i = 0; i < 5; ++i)
+        boxes.push_back(Box{10 + 40 * i, 10, 20, 20});
+    g_object_set(t, "roi", cht::formatBoxList(boxes).c_str(), nullptr);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    guint count = 0;
+    g_object_get(t, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 3u);
+    EXPECT_EQ(bus.warningsContaining("2 target(s) from roi not started: max-targets is 3"), 1);
+    guint id = 99;
+    g_signal_emit_by_name(t, "add-target", 10, 100, 20, 20, &id);
+    EXPECT_EQ(id, 0u);
+    EXPECT_EQ(bus.warningsContaining("max-targets"), 1);
+    // A detector's boxes every frame: one warning, not one per frame.
+    for (int n = 1; n < 4; ++n) {
+        GstBuffer *in = frameBuffer(gen, n, PixelFormat::RGB);
+        gst_buffer_add_video_region_of_interest_meta(in, "person", 200, 150, 30, 30);
+        gst_buffer_unref(gst_harness_push_and_pull(h, in));
+    }
+    g_object_get(t, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 3u);
+    EXPECT_EQ(bus.warningsContaining("start no more targets: max-targets is 3"), 1);
+    // Room again: a removal lets the next add in.
+    gboolean removed = FALSE;
+    g_signal_emit_by_name(t, "remove-target", 1u, &removed);
+    EXPECT_TRUE(removed);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 4, PixelFormat::RGB)));
+    g_signal_emit_by_name(t, "add-target", 10, 100, 20, 20, &id);
+    EXPECT_GT(id, 0u);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+TEST(ColorHistTrack, MaxTargetsHasASafeDefault)
+{
+    GstElement *t = gst_element_factory_make("colorhisttrack", nullptr);
+    ASSERT_NE(t, nullptr);
+    guint max = 0;
+    g_object_get(t, "max-targets", &max, nullptr);
+    EXPECT_EQ(max, 256u);
+    gst_object_unref(t);
+    // 10,000 boxes in roi: 256 tracked, one warning.
+    auto gen = scene();
+    GstHarness *h
+        = makeHarness("colorhisttrack name=t search-radius=2 updates=none", PixelFormat::RGB);
+    t = trackerOf(h);
+    BusWatch bus(t);
+    std::vector<Box> boxes;
+    for (int i = 0; i < 10000; ++i)
+        boxes.push_back(Box{(i * 8) % 312, (i / 39 * 8) % 232, 8, 8});
+    g_object_set(t, "roi", cht::formatBoxList(boxes).c_str(), nullptr);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    guint count = 0;
+    g_object_get(t, "target-count", &count, nullptr);
+    EXPECT_EQ(count, 256u);
+    EXPECT_EQ(bus.warningsContaining("9744 target(s) from roi not started: max-targets is 256"), 1);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
 TEST(ColorHistTrack, MouseDragStartsAndRightClickRemoves)
 {
     auto gen = scene();

@@ -261,6 +261,33 @@ TEST(ProcessingSize, OnlyOneSideKeepsTheAspectRatioAndTooLargeIsClamped)
     gst_harness_teardown(h);
 }
 
+// Defect: tracker-height=1 tracked a 30x30 box as the whole 320x240 frame, and 2x2 started no
+// target at all, both without a word. Now a side below 32 is raised to 32, with one warning.
+TEST(ProcessingSize, TinyTrackerSizeIsRaisedToTheMinimumWithAWarning)
+{
+    for (const char *size : {"tracker-height=1", "tracker-width=2 tracker-height=2"}) {
+        cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 6, 1, 11));
+        const Box start = gen.truth(0, 0);
+        GstHarness *h = makeHarness(std::string("colorhisttrack name=t ") + size + " roi=\""
+                + cht::formatBoxList({start}) + "\"",
+            PixelFormat::RGB, 320, 240);
+        GstElement *t = trackerOf(h);
+        BusWatch bus(t);
+        for (int n = 0; n < 3; ++n) {
+            GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+            const std::vector<Box> boxes = boxesOf(out);
+            ASSERT_EQ(boxes.size(), 1u) << size << ", frame " << n;
+            // At 32 pixels a side a box is 10 video pixels a step: near its start, never the frame.
+            EXPECT_LT(boxes[0].width, 3 * start.width) << size;
+            EXPECT_LT(boxes[0].height, 3 * start.height) << size;
+            gst_buffer_unref(out);
+        }
+        EXPECT_EQ(bus.warningsContaining("the minimum is 32 pixels a side"), 1) << size;
+        gst_object_unref(t);
+        gst_harness_teardown(h);
+    }
+}
+
 TEST(ProcessingSize, ResolutionAndTrackerSizeChangeMidStream)
 {
     cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 10, 1, 11));
