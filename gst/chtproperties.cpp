@@ -196,11 +196,16 @@ std::vector<PropertyRow> buildTable()
             "Colour space the histograms are built in (GRAY8 is always grey)",
             CHT_FIELD(params.colorSpace), gst_cht_color_space_get_type),
         doubleRow("w-max", "Largest weight w_max",
-            "Cap on the weight of one colour (the paper's w_max)", CHT_FIELD(params.weights.wMax),
-            0.001, cht::kMaxWMax),
+            "Cap on the weight of one colour (the paper's w_max). Weights have no unit: below 1 "
+            "a colour is more common in the background ring than in the target, 1 as common, "
+            "above 1 found in the target and rarely or never around it; a higher cap lets one "
+            "such colour count for more in the match, a lower one spreads the match over more "
+            "colours",
+            CHT_FIELD(params.weights.wMax), 0.001, cht::kMaxWMax),
         doubleRow("gauss-sigma", "Neighbourhood sigma",
-            "Sigma of gauss(v) = exp(-v^2 / 2 sigma^2) weighting colour neighbours at L1 "
-            "distance v (eq. 13)",
+            "How much a colour's near shades in the colour cube add to its weight: sigma of "
+            "gauss(v) = exp(-v^2 / 2 sigma^2) at colour-cube distance v (the paper's eq. 13); "
+            "larger = neighbouring shades count more",
             CHT_FIELD(params.weights.gaussSigma), 0.01, 100.0),
         uintRow("threads", "Threads", "Threads tracking targets in parallel; 0 = one per core",
             CHT_FIELD(threads), 0, 256),
@@ -247,8 +252,9 @@ std::vector<PropertyRow> buildTable()
             "(method=particle or auto)",
             CHT_FIELD(params.particle.motionNoise), 0.0, 1000.0),
         doubleRow("particle-sharpness", "Particle sharpness",
-            "Exponent on each particle's merit relative to the best before normalising: 1 = "
-            "the paper's plain weights, larger = the estimate follows the best particles",
+            "Exponent on each particle's merit (its weighted colour-histogram match, the score "
+            "the search maximises) relative to the best before normalising: 1 = the paper's "
+            "plain weights, larger = the estimate follows the best particles",
             CHT_FIELD(params.particle.sharpness), 1.0, 1000.0),
         doubleRow("auto-max-speed", "Auto max speed",
             "method=auto: smoothed target speed, pixels per frame, below which the particle "
@@ -261,7 +267,9 @@ std::vector<PropertyRow> buildTable()
             "section 5: shape and size)",
             CHT_FIELD(params.adapt.enabled)),
         doubleRow("adapt-threshold", "Adapt threshold",
-            "adapt-size: a pixel counts as the target's when its colour weight reaches this",
+            "adapt-size: a pixel counts as the target's when its colour weight reaches this "
+            "(no unit, as w-max: 1 = the colour is as common in the target as in the ring "
+            "around it; higher = only colours that mark the target pull the borders)",
             CHT_FIELD(params.adapt.weightThreshold), 0.0, cht::kMaxWMax),
         intRow("adapt-max-step", "Adapt max step",
             "adapt-size: largest move of one border per frame, pixels",
@@ -274,13 +282,14 @@ std::vector<PropertyRow> buildTable()
             "0 = every frame (the paper)",
             CHT_FIELD(params.learnThreshold), 0.0, 1.0),
         doubleRow("color-learning-rate", "Colour learning rate",
-            "Share of each frame in the blended colour histograms H_T and H_B (0..1]; 1 = "
-            "relearned from every frame, as the paper does",
+            "Share of each frame in the blended colour histograms of the target and of the "
+            "background ring around it (the paper's H_T and H_B), (0..1]; 1 = relearned from "
+            "every frame, as the paper does",
             CHT_FIELD(params.colorLearningRate), 0.0001, 1.0),
         boolRow("template", "Template cue",
             "Fuse a correlation filter on gradient-orientation and grey features with the "
-            "colour merit (tells look-alikes of the same colours apart; off = colour only, as "
-            "the paper)",
+            "colour merit (the weighted colour-histogram match score) (tells look-alikes of the "
+            "same colours apart; off = colour only, as the paper)",
             CHT_FIELD(params.templateCue.enabled)),
         doubleRow("template-weight", "Template weight",
             "template: share of the correlation response in the fused score, 0..1 (the colour "
@@ -295,8 +304,9 @@ std::vector<PropertyRow> buildTable()
             "template: share of each frame in the blended correlation filter (0..1]",
             CHT_FIELD(params.templateCue.learningRate), 0.0001, 1.0),
         doubleRow("template-color-floor", "Template colour floor",
-            "template: a place whose colour merit is below this share of the best merit in the "
-            "search area is never chosen, whatever the template says there (0..1; 0 = off)",
+            "template: a place whose colour merit (colour-histogram match score) is below this "
+            "share of the best one in the search area is never chosen, whatever the template "
+            "says there (0..1; 0 = off)",
             CHT_FIELD(params.templateCue.colorFloor), 0.0, 1.0),
         doubleRow("template-padding", "Template padding",
             "template: context around the target in the correlation patch, as a share of "

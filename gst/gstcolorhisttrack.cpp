@@ -85,7 +85,7 @@ namespace
 {
 
 // `roi` and `target-count` are handled here; the table's rows follow them.
-enum { PROP_0, PROP_ROI, PROP_TARGET_COUNT, PROP_FIRST_ROW };
+enum { PROP_0, PROP_ROI, PROP_TARGET_COUNT, PROP_QOS, PROP_FIRST_ROW };
 
 enum { SIGNAL_ADD_TARGET, SIGNAL_REMOVE_TARGET, SIGNAL_CLEAR_TARGETS, LAST_SIGNAL };
 
@@ -238,6 +238,11 @@ static void gst_color_hist_track_set_property(
     auto *self = GST_COLOR_HIST_TRACK(object);
     GstColorHistTrackPrivate *priv = self->priv;
 
+    if (prop_id == PROP_QOS) {
+        // basetransform's own qos, shadowed for its blurb; notify::qos marks it as the user's.
+        gst_base_transform_set_qos_enabled(GST_BASE_TRANSFORM(self), g_value_get_boolean(value));
+        return;
+    }
     if (prop_id == PROP_ROI) {
         const char *text = g_value_get_string(value);
         const std::string roi = text ? text : "";
@@ -279,6 +284,10 @@ static void gst_color_hist_track_get_property(
     GstColorHistTrackPrivate *priv = self->priv;
     if (prop_id == PROP_TARGET_COUNT) {
         g_value_set_uint(value, static_cast<guint>(priv->inbox.targetCount()));
+        return;
+    }
+    if (prop_id == PROP_QOS) {
+        g_value_set_boolean(value, gst_base_transform_is_qos_enabled(GST_BASE_TRANSFORM(self)));
         return;
     }
     std::lock_guard<std::mutex> lock(priv->settingsMutex);
@@ -787,6 +796,19 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
         g_param_spec_uint("target-count", "Target count",
             "Targets tracked (or lost) after the last frame", 0, G_MAXUINT, 0,
             static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS)));
+    /**
+     * GstColorHistTrack:qos:
+     * GstBaseTransform's qos, installed again to say what the element does with it: unset, it
+     * follows the source (on for a live one, off for a file) at each stream's first buffer.
+     * Since: 0.2
+     */
+    g_object_class_install_property(gobject_class, PROP_QOS,
+        g_param_spec_boolean("qos", "QoS",
+            "Drop frames that downstream reports as too late before tracking them. Unset, the "
+            "element turns it on at the first buffer when the source is live (a camera, RTSP) "
+            "and off for a file, so the default shown here (false) is only what it reads before "
+            "the first buffer; setting it yourself, true or false, always wins",
+            FALSE, rw));
     // Every other property: one row each in gst/chtproperties.cpp.
     chtgst::installProperties(gobject_class, PROP_FIRST_ROW, rw);
 
@@ -817,7 +839,10 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
 
     gst_element_class_set_static_metadata(element_class, "Colour histogram tracker",
         "Filter/Analyzer/Video",
-        "Tracks many objects by their colour fingerprint and attaches ROI meta",
+        "Tracks many objects by their colour fingerprint and attaches ROI meta. Action "
+        "signals: add-target (x, y, width, height: a box in the video's pixels) returns the "
+        "new target's id, 0 if refused; remove-target (id) returns whether that target "
+        "existed; clear-targets removes them all",
         "colorhisttrack developers");
     chtgst::addVideoPadTemplates(element_class);
     element_class->change_state = GST_DEBUG_FUNCPTR(gst_color_hist_track_change_state);

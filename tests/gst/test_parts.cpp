@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // colorhisttrack's parts on their own, without a harness: the property table, the command
 // inbox, the drag logic, the reporter and the shared ROI-meta walker.
+#include <gst/base/gstbasetransform.h>
 #include <gst/gst.h>
 #include <gst/video/gstvideometa.h>
 #include <gtest/gtest.h>
@@ -150,6 +151,46 @@ TEST(PropertyTable, EveryRowIsInstalledOnTheElement)
         g_error_free(error);
     if (bin)
         gst_object_unref(bin);
+}
+
+// What gst-inspect-1.0 shows must be readable without the paper (issue 22, item 4): qos says
+// that it follows a live source (the README's "QoS on by default"), the description names
+// add-target's arguments and return, paper notation has plain words beside it, and w-max and
+// adapt-threshold say what a weight of 1 means.
+TEST(PropertyTable, InspectTextsSayWhatTheyMean)
+{
+    GstElement *e = gst_element_factory_make("colorhisttrack", nullptr);
+    ASSERT_NE(e, nullptr);
+    GObjectClass *klass = G_OBJECT_GET_CLASS(e);
+    auto blurb = [&](const char *name) {
+        GParamSpec *p = g_object_class_find_property(klass, name);
+        return std::string(p ? g_param_spec_get_blurb(p) : "");
+    };
+    GParamSpec *qos = g_object_class_find_property(klass, "qos");
+    ASSERT_NE(qos, nullptr);
+    EXPECT_EQ(qos->owner_type, G_OBJECT_TYPE(e)) << "basetransform's blurb says nothing of live";
+    EXPECT_NE(blurb("qos").find("live"), std::string::npos);
+    const std::string description = gst_element_class_get_metadata(
+        GST_ELEMENT_GET_CLASS(e), GST_ELEMENT_METADATA_DESCRIPTION);
+    EXPECT_NE(description.find("add-target (x, y, width, height"), std::string::npos)
+        << description;
+    EXPECT_NE(description.find("id"), std::string::npos);
+    struct Plain {
+        const char *property, *notation, *words;
+    };
+    for (const Plain &p : {Plain{"gauss-sigma", "eq. 13", "near shades"},
+             Plain{"color-learning-rate", "H_T and H_B", "background ring"},
+             Plain{"particle-sharpness", "merit", "match"}, Plain{"template", "merit", "match"},
+             Plain{"template-color-floor", "merit", "match"}, Plain{"w-max", "w_max", "no unit"},
+             Plain{"adapt-threshold", "weight", "no unit"}}) {
+        const std::string b = blurb(p.property);
+        EXPECT_NE(b.find(p.notation), std::string::npos) << p.property << ": " << b;
+        EXPECT_NE(b.find(p.words), std::string::npos) << p.property << ": " << b;
+    }
+    // Setting the shadowed qos still reaches basetransform.
+    g_object_set(e, "qos", TRUE, nullptr);
+    EXPECT_TRUE(gst_base_transform_is_qos_enabled(GST_BASE_TRANSFORM(e)));
+    gst_object_unref(e);
 }
 
 TEST(Inbox, OnlyTheLatestRoiCounts)
