@@ -4,6 +4,10 @@
 # substitutions listed in docs/cookbook.md: a camera becomes videotestsrc, a window fakesink, a
 # serial port a real pseudo-terminal, an RTSP camera a real gst-rtsp-server on loopback, and a
 # MAVLink ground station a UDP socket on loopback that must receive the camera's heartbeats.
+# The lines run in a folder holding what scripts/demo.sh leaves behind (out/demo/input.avi and
+# out/demo/ground-truth.txt, made the same way); a line that tracks boxes of that clip must keep
+# them on the ground truth, the README's "Using it" lines with a mean IoU of at least 0.6.
+import json
 import os
 import re
 import shlex
@@ -47,16 +51,80 @@ def launch_lines():
                     yield "gst/" + name, line
 
 
+DEMO_CLIP = os.path.join("out", "demo", "input.avi")
+DEMO_TRUTH = os.path.join("out", "demo", "ground-truth.txt")
+# The least mean IoU with the demo's ground truth that a README "Using it" line must keep.
+README_MIN_IOU = 0.6
+
+
 def make_clip(workdir):
-    raw = os.path.join(workdir, "clip.rgb")
-    subprocess.run([CHTGEN, "--width", "360", "--height", "288", "--frames", "100",
+    """out/demo/input.avi and ground-truth.txt as scripts/demo.sh makes them."""
+    demo = os.path.join(workdir, "out", "demo")
+    os.makedirs(demo)
+    raw = os.path.join(demo, "clip.rgb")
+    subprocess.run([CHTGEN, "--width", "640", "--height", "480", "--frames", "150",
                     "--targets", "3", "--seed", "8", "--raw", raw], check=True)
     subprocess.run(["gst-launch-1.0", "-q", "filesrc", "location=" + raw, "!", "rawvideoparse",
-                    "width=360", "height=288", "format=rgb", "framerate=25/1", "!",
-                    "videoconvert", "!", "video/x-raw,format=I420", "!", "jpegenc", "!",
-                    "avimux", "!", "filesink", "location=" + os.path.join(workdir, "input.avi")],
-                   check=True)
+                    "width=640", "height=480", "format=rgb", "framerate=25/1", "!",
+                    "videoconvert", "!", "video/x-raw,format=I420", "!", "jpegenc", "quality=90",
+                    "!", "avimux", "!",
+                    "filesink", "location=" + os.path.join(workdir, DEMO_CLIP)], check=True)
     os.unlink(raw)
+    os.rename(raw + ".gt", os.path.join(workdir, DEMO_TRUTH))
+
+
+def read_truth(path):
+    """{target id: {frame: (x, y, w, h)}} from a ground-truth.txt."""
+    truth = {}
+    for line in open(path):
+        f, i, x, y, w, h = (int(v) for v in line.split())
+        truth.setdefault(i, {})[f] = (x, y, w, h)
+    return truth
+
+
+def iou(a, b):
+    ix = max(0, min(a[0] + a[2], b[0] + b[2]) - max(a[0], b[0]))
+    iy = max(0, min(a[1] + a[3], b[1] + b[3]) - max(a[1], b[1]))
+    inter = ix * iy
+    union = a[2] * a[3] + b[2] * b[3] - inter
+    return inter / union if union > 0 else 0.0
+
+
+def with_publisher(cmd, jsonl):
+    """cmd with a chtmetapublish writing `jsonl` right after colorhisttrack, or None."""
+    parts = cmd.split(" ! ")
+    for i, part in enumerate(parts):
+        if part.lstrip().startswith("colorhisttrack ") and "roi=" in part:
+            return " ! ".join(parts[:i + 1] + [f"chtmetapublish method=file location={jsonl}"]
+                              + parts[i + 1:])
+    return None
+
+
+def mean_ious(cmd, jsonl, workdir):
+    """Per target started by the line's roi: (ground-truth id, mean IoU over the clip)."""
+    roi = re.search(r'roi="([^"]*)"', cmd)
+    if not roi:
+        return []
+    starts = [tuple(int(v) for v in box.split(",")) for box in roi.group(1).split(";") if box]
+    truth = read_truth(os.path.join(workdir, DEMO_TRUTH))
+    frames = len(next(iter(truth.values())))
+    boxes = {}  # target id -> {frame: box}
+    for line in open(os.path.join(workdir, jsonl)):
+        record = json.loads(line)
+        for t in record["targets"]:
+            b = t["box"]
+            boxes.setdefault(t["id"], {})[record["frame"]] = (b["x"], b["y"], b["width"],
+                                                              b["height"])
+    out = []
+    for target_id, start in enumerate(starts, 1):
+        # The ground-truth target the start box was taken from: the best IoU at frame 0.
+        gt_id = max(truth, key=lambda i: iou(truth[i][0], start))
+        if iou(truth[gt_id][0], start) < 0.5:
+            continue  # not a box of the demo's targets
+        track = boxes.get(target_id, {})
+        total = sum(iou(track[f], truth[gt_id][f]) if f in track else 0.0 for f in range(frames))
+        out.append((gt_id, total / frames))
+    return out
 
 
 class RtspServer:
@@ -96,6 +164,12 @@ def mavlink_heartbeats(chunks):
 
 def run_line(origin, line, workdir, rtsp):
     cmd = line
+    jsonl = None
+    if DEMO_CLIP in cmd:
+        jsonl = f"doc-line-{abs(hash(line))}.jsonl"
+        cmd = with_publisher(cmd, jsonl) or cmd
+        if jsonl not in cmd:
+            jsonl = None
     cmd = re.sub(r"\bv4l2src(\s+device=\S+)?", "videotestsrc pattern=ball is-live=true num-buffers=60", cmd)
     cmd = cmd.replace("autovideosink", "fakesink")
     cmd = cmd.replace("rtsp://127.0.0.1:8554/", f"rtsp://127.0.0.1:{rtsp.port}/")
@@ -148,7 +222,20 @@ def run_line(origin, line, workdir, rtsp):
         gcs.close()
         if not mavlink_heartbeats(datagrams):
             return f"no MAVLink heartbeat reached the ground station: {line}"
-    print(f"ok   {origin}: {line[:90]}... ({time.monotonic() - started:.1f} s)")
+    on_truth = ""
+    if jsonl:
+        ious = mean_ious(line, jsonl, workdir)
+        on_truth = ", mean IoU with the demo's ground truth: " + (
+            " ".join(f"target {i} {v:.2f}" for i, v in ious) or "no demo target")
+        if origin == "README.md":
+            if not ious:
+                return f"starts none of the demo's targets: {line}"
+            low = [(i, v) for i, v in ious if v < README_MIN_IOU]
+            if low:
+                return (f"boxes off the demo's ground truth (mean IoU "
+                        + ", ".join(f"target {i} {v:.2f}" for i, v in low)
+                        + f" < {README_MIN_IOU}): {line}")
+    print(f"ok   {origin}: {line[:90]}... ({time.monotonic() - started:.1f} s{on_truth})")
     return None
 
 
@@ -163,7 +250,7 @@ def main():
     failures = []
     with tempfile.TemporaryDirectory() as workdir:
         make_clip(workdir)
-        rtsp = RtspServer(os.path.join(workdir, "input.avi"))
+        rtsp = RtspServer(os.path.join(workdir, DEMO_CLIP))
         try:
             for origin, line in lines:
                 problem = run_line(origin, line, workdir, rtsp)
