@@ -103,7 +103,29 @@ def speed_accuracy(d, name, s, out, written):
     save(fig, os.path.join(out, f"bench-{name}-speed-accuracy.png"), written)
 
 
+# A bar whose AUC rounds to 0 at 3 decimals is drawn as nothing at all and reads as missing
+# data: it gets a marker on the axis and a "0"; a result that is missing gets "n/a".
+ZERO_AUC = 0.0005
+
+
+def mark_empty_bars(ax, xs, ys, colour):
+    for x, y in zip(xs, ys):
+        if math.isnan(y):
+            ax.text(x, 0.02, "n/a", ha="center", va="bottom", fontsize=6, rotation=90,
+                    color="0.4", gid="no-result")
+        elif y < ZERO_AUC:
+            ax.plot([x], [0.0], marker="v", markersize=5, color=colour, clip_on=False,
+                    gid="zero-auc")
+            ax.text(x, 0.03, "0", ha="center", va="bottom", fontsize=7, color=colour,
+                    gid="zero-auc-label")
+
+
 def sequence_bars(d, name, s, out, written):
+    save(sequence_bars_figure(d, name, s), os.path.join(out, f"bench-{name}-sequences.png"),
+         written)
+
+
+def sequence_bars_figure(d, name, s):
     paths = [p for p in d["paths"] if p in s["summary"]]
     seqs = [q["name"] for q in s["sequences"]]
     col = colours(d["trackers"])
@@ -118,6 +140,7 @@ def sequence_bars(d, name, s, out, written):
                   for q in s["sequences"]]
             xs = [k + (i - (n - 1) / 2) * width for k in range(len(seqs))]
             ax.bar(xs, ys, width, color=col[t], label=t)
+            mark_empty_bars(ax, xs, ys, col[t])
         ax.set_ylim(0, 1)
         ax.set_ylabel(f"AUC, {p}")
         ax.grid(alpha=0.3, axis="y")
@@ -126,7 +149,7 @@ def sequence_bars(d, name, s, out, written):
     axes[-1][0].set_xticklabels(seqs, rotation=35, ha="right", fontsize=8)
     fig.suptitle(f"{name}: success AUC per sequence and path", y=1.0)
     fig.tight_layout()
-    save(fig, os.path.join(out, f"bench-{name}-sequences.png"), written)
+    return fig
 
 
 def speed_plots(d, out, written):

@@ -72,6 +72,11 @@ if chtbench.found()
     args : [chtbench.full_path(), meson.current_build_dir() / 'bench-scoring'],
     depends : [chtbench, gstcolorhisttrack], suite : 'bench', timeout : 120)
 endif
+# The plots' drawing on a hand-made result: zero-AUC bars stay visible.
+if debian_python.found()
+  test('bench-plots', debian_python, args : [files('check-plots.py'), meson.project_source_root()],
+    suite : 'bench', timeout : 60)
+endif
 
 # The examples run as a user would run them (no timing asserted).
 if build_gst and debian_python.found()

@@ -40,6 +40,36 @@ def main():
         "closed loop, mavlinkcamera status over UDP": run(build, out, "mavlink"),
         "open loop (no commands)": run(build, out, "open"),
     }
+    fig = plot(runs)
+    fig.savefig(os.path.join(out, "closed-loop.png"), dpi=90)
+    print(f"wrote {out}/closed-loop.png and {out}/closed-loop-still.jpg")
+    cut = cut_curves(fig)
+    if cut:
+        print("curves cut off their axis: " + "; ".join(cut))
+        return 1
+    return 0
+
+
+def cut_curves(fig):
+    """The curves that leave their axis's y range (before: the open loop, at +-200 px)."""
+    cut = []
+    for ax in fig.axes:
+        low, high = ax.get_ylim()
+        for line in ax.get_lines():
+            ys = [float(y) for y in line.get_ydata()]
+            if ys and (min(ys) < low or max(ys) > high):
+                cut.append(f"{ax.get_ylabel()}: {line.get_label()} spans {min(ys):.0f}..{max(ys):.0f}")
+    return cut
+
+
+def y_limit(runs, key):
+    """Half the y range: every curve in full (the open loop drifts far off the view), and at
+    least 200 px so that the closed loops' small deviations keep their scale."""
+    peak = max(abs(float(r[key])) for rows in runs.values() for r in rows)
+    return max(200.0, 1.08 * peak)
+
+
+def plot(runs):
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
     for ax, key, half, label in ((axes[0], "dx", 1.5 * TILE_W, "horizontal"),
                                  (axes[1], "dy", 1.5 * TILE_H, "vertical")):
@@ -48,16 +78,16 @@ def main():
             t = [int(r["frame"]) / FPS for r in rows]
             ax.plot(t, [float(r[key]) for r in rows], style, label=name)
         ax.set_ylabel(f"{label} deviation (px)")
-        ax.set_ylim(-200, 200)
+        limit = y_limit(runs, key)
+        ax.set_ylim(-limit, limit)
         ax.axvline(1.0, color="0.6", linewidth=0.8)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="upper left")
     axes[1].set_xlabel("time (s) at 25 frames/s; the vertical line marks the first second")
     fig.suptitle("Target deviation from the image centre, 360x288 view, latency 2 frames")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "closed-loop.png"), dpi=90)
-    print(f"wrote {out}/closed-loop.png and {out}/closed-loop-still.jpg")
+    return fig
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
