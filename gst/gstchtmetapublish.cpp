@@ -21,7 +21,8 @@
  * take now is dropped and counted in `frames-dropped`). A file or stdout that cannot be
  * written is an error; a missing location, an unknown host, an unset port, a `location` that
  * is a FIFO with no reader (start the reader first) and a closed standard output fail the
- * start, which never waits.
+ * start, which never waits. A reader of a FIFO or pipe that leaves while playing is an error
+ * (EPIPE), never a SIGPIPE that kills the process.
  *
  * ## Example launch line
  * |[
@@ -42,9 +43,12 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <fcntl.h>
 #include <mutex>
+#include <pthread.h>
 #include <string>
 #include <type_traits>
 #include <unistd.h>
@@ -341,6 +345,26 @@ FILE *openForWriting(const std::string &path, const char **call)
     return file;
 }
 
+// Writes and flushes `line` without SIGPIPE: when a FIFO's or a pipe's reader has left, the
+// signal would kill the whole process; it is blocked in this thread for the call and a pending
+// one is consumed, so the caller sees EPIPE and posts an error instead. False with errno set.
+bool writeLine(FILE *file, const std::string &line)
+{
+    sigset_t pipe, old;
+    sigemptyset(&pipe);
+    sigaddset(&pipe, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe, &old);
+    const bool ok = fwrite(line.data(), 1, line.size(), file) == line.size() && fflush(file) == 0;
+    const int err = errno;
+    if (!ok && err == EPIPE) {
+        const timespec zero{0, 0};
+        sigtimedwait(&pipe, nullptr, &zero);
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    errno = err;
+    return ok;
+}
+
 void closeOutput(State &st)
 {
     if (st.file && st.method == GST_CHT_META_PUBLISH_METHOD_FILE)
@@ -497,7 +521,7 @@ static GstFlowReturn gst_cht_meta_publish_transform_ip(GstBaseTransform *trans, 
         }
         return GST_FLOW_OK;
     }
-    if (fwrite(line.data(), 1, line.size(), st.file) != line.size() || fflush(st.file) != 0) {
+    if (!writeLine(st.file, line)) {
         const int err = errno;
         GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
             ("Could not write metadata to %s.", st.where.c_str()),

@@ -333,7 +333,7 @@ TEST(ChtMetaPublish, FifoWithoutReaderFailsTheStartAtOnce)
     unlink(fifo.c_str());
 }
 
-// A FIFO that has a reader still gets every line.
+// A FIFO that has a reader gets every line; when the reader leaves, an error, not SIGPIPE.
 TEST(ChtMetaPublish, FifoWithAReaderGetsTheLines)
 {
     const std::string fifo = tempPath("fifo-read");
@@ -346,8 +346,24 @@ TEST(ChtMetaPublish, FifoWithAReaderGetsTheLines)
     const ssize_t n = read(reader, buf, sizeof buf);
     ASSERT_GT(n, 0);
     EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)), std::string(kTrackLine) + "\n");
-    gst_harness_teardown(h);
+    // The reader leaves. Defect: the next write raised SIGPIPE and killed the process; now it
+    // is an error naming the file and EPIPE, and the process lives on.
     close(reader);
+    GstBus *bus = gst_bus_new();
+    gst_element_set_bus(h->element, bus);
+    EXPECT_EQ(gst_harness_push(h, frameWithTracks()), GST_FLOW_ERROR);
+    GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+    ASSERT_NE(msg, nullptr);
+    GError *err = nullptr;
+    gchar *debug = nullptr;
+    gst_message_parse_error(msg, &err, &debug);
+    EXPECT_NE(std::string(err->message).find(fifo), std::string::npos) << err->message;
+    EXPECT_NE(std::string(debug).find(g_strerror(EPIPE)), std::string::npos) << debug;
+    g_error_free(err);
+    g_free(debug);
+    gst_message_unref(msg);
+    gst_harness_teardown(h);
+    gst_object_unref(bus);
     unlink(fifo.c_str());
 }
 
