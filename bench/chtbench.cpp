@@ -1001,6 +1001,7 @@ bool motSet(const fs::path &dir, const Options &opt, Json &json)
         seqs.size(), dir.c_str());
     std::printf("%-22s %-10s %7s %7s %9s %8s %7s %7s\n", "sequence", "tracker", "people", "IDF1",
         "on-other", "switches", "fps", "frames");
+    std::fflush(stdout);
     Json arr = Json::array();
     for (const fs::path &seqDir : seqs) {
         const fs::path imgDir = fs::exists(seqDir / "img1") ? seqDir / "img1" : seqDir / "img";

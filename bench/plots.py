@@ -337,6 +337,18 @@ def tables(d):
             lines.append("")
             lines.append("</details>")
             lines.append("")
+    for setname, seqs in d.get("mot", {}).items():
+        lines.append(f"#### mot ({setname}): identity in a crowd, each person started at their "
+                     "first box")
+        lines.append("")
+        lines.append("| sequence | tracker | people | frames | IDF1 | boxes on another person "
+                     "| switches | fps (median) |")
+        lines.append("|---|---|---|---|---|---|---|---|")
+        for r in seqs:
+            lines.append(f"| {r['sequence']} | {r['tracker']} | {r['people']} | {r['frames']} | "
+                         f"{f3(r['idf1'])} | {100 * r['on_other_share']:.1f} % | "
+                         f"{r['switches']} | {1000 / max(r['ms']['median'], 1e-9):.0f} |")
+        lines.append("")
     sp = d.get("speed")
     if sp:
         lines.append("#### Speed through the element: time per frame against targets")

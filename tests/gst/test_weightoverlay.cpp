@@ -36,13 +36,13 @@ struct OverlayRun {
     cht::synth::SequenceGenerator gen;
     PixelFormat format;
     OverlayRun(const std::string &overlayProps, PixelFormat f, std::vector<Box> starts,
-        cht::synth::SequenceSpec spec)
+        cht::synth::SequenceSpec spec, const std::string &trackerProps = "")
         : gen(spec)
         , format(f)
     {
         if (starts.empty())
             starts.push_back(gen.truth(0, 0));
-        const std::string launch = "colorhisttrack search-radius=8 roi=\""
+        const std::string launch = "colorhisttrack search-radius=8 " + trackerProps + " roi=\""
             + cht::formatBoxList(starts) + "\" ! weightoverlay " + overlayProps;
         h = gst_harness_new_parse(launch.c_str());
         gst_harness_set_src_caps_str(h, capsString(f, spec.width, spec.height).c_str());
@@ -285,7 +285,9 @@ TEST(WeightOverlay, ManyTargets)
     cht::synth::SequenceGenerator probe(spec);
     for (int t = 0; t < 40; ++t)
         starts.push_back(probe.truth(t, 0));
-    OverlayRun run("", PixelFormat::I420, starts, spec);
+    // The scene's 40 targets overlap one another; exclusion (which loses one of two targets on
+    // one place) is off so that every target draws on every frame.
+    OverlayRun run("", PixelFormat::I420, starts, spec, "exclusion-iou=0");
     for (int n = 0; n < 5; ++n) {
         std::vector<std::uint8_t> in;
         GstBuffer *out = run.step(n, &in);
