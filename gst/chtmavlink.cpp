@@ -3,7 +3,10 @@
 
 #include "chtmavlink.h"
 
+#include <glib.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace chtmavlink
@@ -12,13 +15,19 @@ namespace chtmavlink
 namespace
 {
 
-// CRC_EXTRA and payload lengths from common.xml / minimal.xml (MAVLink 2, with extensions).
+// CRC_EXTRA and payload lengths (with and without extensions) from common.xml / minimal.xml;
+// tests/mavlink/check-layouts.cjs compares them with mavlink-mappings (PROTOCOL_VERSION, which
+// mavlink-mappings lacks, with c_library_v2's MAVLINK_MSG_ID_300_CRC / _LEN).
 constexpr MessageInfo kMessages[] = {
-    {kMsgHeartbeat, "HEARTBEAT", 50, 9},
-    {kMsgCommandLong, "COMMAND_LONG", 152, 33},
-    {kMsgCommandAck, "COMMAND_ACK", 143, 10},
-    {kMsgCameraInformation, "CAMERA_INFORMATION", 92, 237},
-    {kMsgCameraTrackingImageStatus, "CAMERA_TRACKING_IMAGE_STATUS", 126, 32},
+    {kMsgHeartbeat, "HEARTBEAT", 50, 9, 9},
+    {kMsgCommandInt, "COMMAND_INT", 158, 35, 35},
+    {kMsgCommandLong, "COMMAND_LONG", 152, 33, 33},
+    {kMsgCommandAck, "COMMAND_ACK", 143, 10, 3},
+    {kMsgMessageInterval, "MESSAGE_INTERVAL", 95, 6, 6},
+    {kMsgCameraInformation, "CAMERA_INFORMATION", 92, 237, 235},
+    {kMsgVideoStreamInformation, "VIDEO_STREAM_INFORMATION", 109, 215, 213},
+    {kMsgCameraTrackingImageStatus, "CAMERA_TRACKING_IMAGE_STATUS", 126, 32, 31},
+    {kMsgProtocolVersion, "PROTOCOL_VERSION", 217, 22, 22},
 };
 
 std::vector<std::uint8_t> zeroExtended(const std::uint8_t *p, std::size_t n, std::size_t length)
@@ -66,8 +75,61 @@ std::uint16_t crc16(const std::uint8_t *data, std::size_t size, std::uint16_t cr
     return crc;
 }
 
-std::vector<std::uint8_t> encodeFrame(std::uint8_t sequence, std::uint8_t systemId,
+std::array<std::uint8_t, 6> signature(const SigningKey &key, const std::uint8_t *frame,
+    std::size_t size, std::uint8_t linkId, std::uint64_t timestamp)
+{
+    std::uint8_t tail[7] = {linkId};
+    for (int i = 0; i < 6; ++i)
+        tail[1 + i] = static_cast<std::uint8_t>(timestamp >> (8 * i));
+    GChecksum *sha = g_checksum_new(G_CHECKSUM_SHA256);
+    g_checksum_update(sha, key.data(), key.size());
+    g_checksum_update(sha, frame, static_cast<gssize>(size));
+    g_checksum_update(sha, tail, sizeof tail);
+    std::uint8_t digest[32];
+    gsize digestLength = sizeof digest;
+    g_checksum_get_digest(sha, digest, &digestLength);
+    g_checksum_free(sha);
+    std::array<std::uint8_t, 6> out;
+    std::copy(digest, digest + 6, out.begin());
+    return out;
+}
+
+bool checkSignature(const Frame &f, const SigningKey &key)
+{
+    if (!f.isSigned || f.raw.size() < kHeaderV2 + kChecksum + kSignature)
+        return false;
+    const std::size_t signedPart = f.raw.size() - kSignature;
+    const std::array<std::uint8_t, 6> want
+        = signature(key, f.raw.data(), signedPart, f.linkId, f.timestamp);
+    // Constant time, so that the comparison does not tell how many bytes matched.
+    std::uint8_t diff = 0;
+    for (std::size_t i = 0; i < want.size(); ++i)
+        diff |= static_cast<std::uint8_t>(want[i] ^ f.raw[signedPart + 7 + i]);
+    return diff == 0;
+}
+
+std::vector<std::uint8_t> encodeFrameV1(std::uint8_t sequence, std::uint8_t systemId,
     std::uint8_t componentId, std::uint32_t messageId, const std::vector<std::uint8_t> &payload)
+{
+    const MessageInfo *info = messageInfo(messageId);
+    if (!info || messageId > 255 || payload.size() > info->length)
+        return {};
+    std::vector<std::uint8_t> f = {kMagicV1, info->baseLength, sequence, systemId, componentId,
+        static_cast<std::uint8_t>(messageId)};
+    f.insert(f.end(), payload.begin(),
+        payload.begin()
+            + static_cast<std::ptrdiff_t>(std::min<std::size_t>(payload.size(), info->baseLength)));
+    f.resize(kHeaderV1 + info->baseLength, 0);
+    std::uint16_t crc = crc16(f.data() + 1, f.size() - 1);
+    crc = crcAccumulate(info->crcExtra, crc);
+    f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+    f.push_back(static_cast<std::uint8_t>(crc >> 8));
+    return f;
+}
+
+std::vector<std::uint8_t> encodeFrame(std::uint8_t sequence, std::uint8_t systemId,
+    std::uint8_t componentId, std::uint32_t messageId, const std::vector<std::uint8_t> &payload,
+    const Sign *sign)
 {
     const MessageInfo *info = messageInfo(messageId);
     if (!info || payload.size() > info->length)
@@ -80,7 +142,7 @@ std::vector<std::uint8_t> encodeFrame(std::uint8_t sequence, std::uint8_t system
     f.reserve(kHeaderV2 + length + kChecksum);
     f.push_back(kMagicV2);
     f.push_back(static_cast<std::uint8_t>(length));
-    f.push_back(0); // incompat flags: unsigned
+    f.push_back(sign ? kIncompatSigned : 0); // incompat flags
     f.push_back(0); // compat flags
     f.push_back(sequence);
     f.push_back(systemId);
@@ -93,6 +155,13 @@ std::vector<std::uint8_t> encodeFrame(std::uint8_t sequence, std::uint8_t system
     crc = crcAccumulate(info->crcExtra, crc);
     f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
     f.push_back(static_cast<std::uint8_t>(crc >> 8));
+    if (sign) {
+        const auto sig = signature(sign->key, f.data(), f.size(), sign->linkId, sign->timestamp);
+        f.push_back(sign->linkId);
+        for (int i = 0; i < 6; ++i)
+            f.push_back(static_cast<std::uint8_t>(sign->timestamp >> (8 * i)));
+        f.insert(f.end(), sig.begin(), sig.end());
+    }
     return f;
 }
 
@@ -129,7 +198,8 @@ ParseOutcome parseFrame(
             | (static_cast<std::uint32_t>(data[9]) << 16)
         : data[5];
     const MessageInfo *info = messageInfo(messageId);
-    if (info && length > info->length) {
+    // MAVLink 2 may trim trailing zeros and add extensions; MAVLink 1 lengths are fixed.
+    if (info && (length > info->length || (!v2 && length != info->baseLength))) {
         consumed = 1;
         return ParseOutcome::BadFrame;
     }
@@ -153,6 +223,16 @@ ParseOutcome parseFrame(
     out.componentId = v2 ? data[6] : data[4];
     out.messageId = messageId;
     out.payload = zeroExtended(data + header, length, info->length);
+    out.isSigned = (incompat & kIncompatSigned) != 0;
+    out.linkId = 0;
+    out.timestamp = 0;
+    if (out.isSigned) {
+        const std::uint8_t *sig = data + header + length + kChecksum;
+        out.linkId = sig[0];
+        for (int i = 0; i < 6; ++i)
+            out.timestamp |= static_cast<std::uint64_t>(sig[1 + i]) << (8 * i);
+    }
+    out.raw.assign(data, data + total);
     consumed = total;
     return ParseOutcome::Frame;
 }
@@ -427,6 +507,298 @@ CameraTrackingImageStatus unpackCameraTrackingImageStatus(const std::vector<std:
     m.targetData = readU8(p, 30);
     m.cameraDeviceId = readU8(p, 31);
     return m;
+}
+
+std::vector<std::uint8_t> pack(const CommandInt &m)
+{
+    return Writer(35)
+        .f32(0, m.param1)
+        .f32(4, m.param2)
+        .f32(8, m.param3)
+        .f32(12, m.param4)
+        .i32(16, m.x)
+        .i32(20, m.y)
+        .f32(24, m.z)
+        .u16(28, m.command)
+        .u8(30, m.targetSystem)
+        .u8(31, m.targetComponent)
+        .u8(32, m.frame)
+        .u8(33, m.current)
+        .u8(34, m.autocontinue)
+        .take();
+}
+
+CommandInt unpackCommandInt(const std::vector<std::uint8_t> &p)
+{
+    CommandInt m;
+    m.param1 = readF32(p, 0);
+    m.param2 = readF32(p, 4);
+    m.param3 = readF32(p, 8);
+    m.param4 = readF32(p, 12);
+    m.x = static_cast<std::int32_t>(readU32(p, 16));
+    m.y = static_cast<std::int32_t>(readU32(p, 20));
+    m.z = readF32(p, 24);
+    m.command = readU16(p, 28);
+    m.targetSystem = readU8(p, 30);
+    m.targetComponent = readU8(p, 31);
+    m.frame = readU8(p, 32);
+    m.current = readU8(p, 33);
+    m.autocontinue = readU8(p, 34);
+    return m;
+}
+
+CommandLong toCommandLong(const CommandInt &m)
+{
+    CommandLong c;
+    c.param[0] = m.param1;
+    c.param[1] = m.param2;
+    c.param[2] = m.param3;
+    c.param[3] = m.param4;
+    c.param[4] = static_cast<float>(m.x);
+    c.param[5] = static_cast<float>(m.y);
+    c.param[6] = m.z;
+    c.command = m.command;
+    c.targetSystem = m.targetSystem;
+    c.targetComponent = m.targetComponent;
+    return c;
+}
+
+std::vector<std::uint8_t> pack(const MessageInterval &m)
+{
+    return Writer(6).i32(0, m.intervalUs).u16(4, m.messageId).take();
+}
+
+MessageInterval unpackMessageInterval(const std::vector<std::uint8_t> &p)
+{
+    MessageInterval m;
+    m.intervalUs = static_cast<std::int32_t>(readU32(p, 0));
+    m.messageId = readU16(p, 4);
+    return m;
+}
+
+std::vector<std::uint8_t> pack(const ProtocolVersion &m)
+{
+    Writer w(22);
+    w.u16(0, m.version).u16(2, m.minVersion).u16(4, m.maxVersion);
+    for (std::size_t i = 0; i < 8; ++i) {
+        w.u8(6 + i, m.specVersionHash[i]);
+        w.u8(14 + i, m.libraryVersionHash[i]);
+    }
+    return w.take();
+}
+
+ProtocolVersion unpackProtocolVersion(const std::vector<std::uint8_t> &p)
+{
+    ProtocolVersion m;
+    m.version = readU16(p, 0);
+    m.minVersion = readU16(p, 2);
+    m.maxVersion = readU16(p, 4);
+    for (std::size_t i = 0; i < 8; ++i) {
+        m.specVersionHash[i] = readU8(p, 6 + i);
+        m.libraryVersionHash[i] = readU8(p, 14 + i);
+    }
+    return m;
+}
+
+std::vector<std::uint8_t> pack(const VideoStreamInformation &m)
+{
+    return Writer(215)
+        .f32(0, m.framerate)
+        .u32(4, m.bitrate)
+        .u16(8, m.flags)
+        .u16(10, m.resolutionH)
+        .u16(12, m.resolutionV)
+        .u16(14, m.rotation)
+        .u16(16, m.hfov)
+        .u8(18, m.streamId)
+        .u8(19, m.count)
+        .u8(20, m.type)
+        .text(21, 32, m.name)
+        .text(53, 160, m.uri)
+        .u8(214, m.cameraDeviceId)
+        .take();
+}
+
+VideoStreamInformation unpackVideoStreamInformation(const std::vector<std::uint8_t> &p)
+{
+    VideoStreamInformation m;
+    m.framerate = readF32(p, 0);
+    m.bitrate = readU32(p, 4);
+    m.flags = readU16(p, 8);
+    m.resolutionH = readU16(p, 10);
+    m.resolutionV = readU16(p, 12);
+    m.rotation = readU16(p, 14);
+    m.hfov = readU16(p, 16);
+    m.streamId = readU8(p, 18);
+    m.count = readU8(p, 19);
+    m.type = readU8(p, 20);
+    m.name = readText(p, 21, 32);
+    m.uri = readText(p, 53, 160);
+    m.cameraDeviceId = readU8(p, 214);
+    return m;
+}
+
+// --- checks of what the network sends ---
+
+std::optional<SigningKey> parseSigningKey(const std::string &hex)
+{
+    if (hex.size() != 64)
+        return std::nullopt;
+    SigningKey key{};
+    for (std::size_t i = 0; i < 32; ++i) {
+        const int hi = g_ascii_xdigit_value(hex[2 * i]), lo = g_ascii_xdigit_value(hex[2 * i + 1]);
+        if (hi < 0 || lo < 0)
+            return std::nullopt;
+        key[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+    }
+    return key;
+}
+
+std::uint64_t signingTimestamp(std::int64_t unixMicroseconds)
+{
+    constexpr std::int64_t kEpoch2015 = 1420070400LL * 1000000; // 2015-01-01 00:00:00 GMT
+    return unixMicroseconds > kEpoch2015
+        ? static_cast<std::uint64_t>((unixMicroseconds - kEpoch2015) / 10)
+        : 0;
+}
+
+Signer::Verdict Signer::check(const Frame &f, std::uint64_t now)
+{
+    timestamp_ = std::max(timestamp_, now);
+    if (!f.isSigned)
+        return Verdict::Unsigned;
+    if (!checkSignature(f, key_))
+        return Verdict::BadSignature;
+    const auto stream = std::make_tuple(f.systemId, f.componentId, f.linkId);
+    const auto it = streams_.find(stream);
+    if (it != streams_.end()) {
+        if (f.timestamp <= it->second)
+            return Verdict::Replayed;
+        it->second = f.timestamp;
+    } else {
+        if (f.timestamp + kNewStreamSlack < timestamp_)
+            return Verdict::TooOld;
+        if (streams_.size() >= kMaxStreams) {
+            auto oldest = std::min_element(streams_.begin(), streams_.end(),
+                [](const auto &a, const auto &b) { return a.second < b.second; });
+            streams_.erase(oldest);
+        }
+        streams_.emplace(stream, f.timestamp);
+    }
+    timestamp_ = std::max(timestamp_, f.timestamp);
+    return Verdict::Accepted;
+}
+
+Sign Signer::next(std::uint64_t now)
+{
+    timestamp_ = std::max(timestamp_ + 1, now);
+    return Sign{key_, linkId_, timestamp_};
+}
+
+const char *Signer::name(Verdict v)
+{
+    switch (v) {
+    case Verdict::Accepted:
+        return "accepted";
+    case Verdict::Unsigned:
+        return "unsigned";
+    case Verdict::BadSignature:
+        return "bad signature";
+    case Verdict::Replayed:
+        return "replayed timestamp";
+    default:
+        return "timestamp more than a minute old";
+    }
+}
+
+std::optional<std::vector<std::uint8_t>> parseSystemList(
+    const std::string &text, std::string *error)
+{
+    std::vector<std::uint8_t> out;
+    gchar **parts = g_strsplit(text.c_str(), ",", -1);
+    bool ok = true;
+    for (gchar **p = parts; *p && ok; ++p) {
+        std::string item = g_strstrip(*p);
+        if (item.empty() && text.find_first_not_of(" ") == std::string::npos)
+            continue;
+        unsigned long first = 0, last = 0;
+        char *end = nullptr;
+        first = std::strtoul(item.c_str(), &end, 10);
+        last = first;
+        if (end && *end == '-')
+            last = std::strtoul(end + 1, &end, 10);
+        if (item.empty() || !end || *end != '\0' || !g_ascii_isdigit(item[0]) || first < 1
+            || last > 255 || first > last) {
+            if (error)
+                *error = "\"" + item + "\" is not a system id 1..255 or a range of them";
+            ok = false;
+            break;
+        }
+        for (unsigned long id = first; id <= last; ++id)
+            out.push_back(static_cast<std::uint8_t>(id));
+    }
+    g_strfreev(parts);
+    if (!ok)
+        return std::nullopt;
+    return out;
+}
+
+std::optional<AddressFilter> parseAddressFilter(const std::string &text, std::string *error)
+{
+    if (text.empty())
+        return AddressFilter{};
+    const std::size_t slash = text.find('/');
+    const std::string address = text.substr(0, slash);
+    int bits = 32;
+    if (slash != std::string::npos) {
+        const std::string b = text.substr(slash + 1);
+        char *end = nullptr;
+        const long v = std::strtol(b.c_str(), &end, 10);
+        if (b.empty() || *end != '\0' || v < 0 || v > 32) {
+            if (error)
+                *error = "\"" + text + "\": the prefix length must be 0..32";
+            return std::nullopt;
+        }
+        bits = static_cast<int>(v);
+    }
+    unsigned a[4];
+    char extra;
+    if (std::sscanf(address.c_str(), "%u.%u.%u.%u%c", &a[0], &a[1], &a[2], &a[3], &extra) != 4
+        || a[0] > 255 || a[1] > 255 || a[2] > 255 || a[3] > 255) {
+        if (error)
+            *error = "\"" + text + "\" is not an IPv4 address or network (a.b.c.d[/bits])";
+        return std::nullopt;
+    }
+    AddressFilter f;
+    f.mask = bits == 0 ? 0 : ~std::uint32_t{0} << (32 - bits);
+    f.network = ((a[0] << 24) | (a[1] << 16) | (a[2] << 8) | a[3]) & f.mask;
+    return f;
+}
+
+std::optional<double> rateFromInterval(
+    float intervalUs, double defaultRate, double minRate, double maxRate)
+{
+    if (!std::isfinite(intervalUs) || (intervalUs < 0 && intervalUs != -1.0f))
+        return std::nullopt;
+    if (intervalUs == -1.0f)
+        return 0.0;
+    if (intervalUs == 0.0f)
+        return defaultRate;
+    const double rate = 1e6 / static_cast<double>(intervalUs);
+    if (rate > maxRate || rate < minRate)
+        return std::nullopt;
+    return rate;
+}
+
+std::int64_t periodNanoseconds(double rate, double maxRate, std::int64_t maxPeriodNs)
+{
+    const auto minPeriod = static_cast<std::int64_t>(1e9 / maxRate);
+    if (!(rate > 0)) // 0, negative or NaN: as slow as allowed
+        return maxPeriodNs;
+    const double ns = 1e9 / rate;
+    if (!(ns < static_cast<double>(maxPeriodNs)))
+        return maxPeriodNs;
+    return std::max(minPeriod, static_cast<std::int64_t>(ns));
 }
 
 } // namespace chtmavlink

@@ -1,13 +1,19 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // MAVLink 2 framing and the few messages of the camera tracking protocol, without GStreamer:
-// CRC-16/MCRF4XX with each message's CRC_EXTRA, a resynchronising stream parser, pack/unpack.
+// CRC-16/MCRF4XX with each message's CRC_EXTRA, a resynchronising stream parser, pack/unpack,
+// MAVLink 2 message signing, and the checks a camera applies to what the network sends.
+// Every layout and CRC_EXTRA here is checked against npm mavlink-mappings by
+// tests/mavlink/check-layouts.cjs.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace chtmavlink
@@ -23,14 +29,22 @@ constexpr std::uint8_t kIncompatSigned = 0x01;
 
 // Message ids (common.xml).
 constexpr std::uint32_t kMsgHeartbeat = 0;
+constexpr std::uint32_t kMsgCommandInt = 75;
 constexpr std::uint32_t kMsgCommandLong = 76;
 constexpr std::uint32_t kMsgCommandAck = 77;
+constexpr std::uint32_t kMsgMessageInterval = 244;
 constexpr std::uint32_t kMsgCameraInformation = 259;
+constexpr std::uint32_t kMsgVideoStreamInformation = 269;
 constexpr std::uint32_t kMsgCameraTrackingImageStatus = 275;
+constexpr std::uint32_t kMsgProtocolVersion = 300;
 
 // Commands (MAV_CMD).
+constexpr std::uint16_t kCmdGetMessageInterval = 510;
+constexpr std::uint16_t kCmdSetMessageInterval = 511;
 constexpr std::uint16_t kCmdRequestMessage = 512;
+constexpr std::uint16_t kCmdRequestProtocolVersion = 519;
 constexpr std::uint16_t kCmdRequestCameraInformation = 521;
+constexpr std::uint16_t kCmdRequestVideoStreamInformation = 2504;
 constexpr std::uint16_t kCmdCameraTrackPoint = 2004;
 constexpr std::uint16_t kCmdCameraTrackRectangle = 2005;
 constexpr std::uint16_t kCmdCameraStopTracking = 2010;
@@ -49,6 +63,7 @@ constexpr std::uint8_t kTypeCamera = 30; // MAV_TYPE_CAMERA
 constexpr std::uint8_t kAutopilotInvalid = 8; // MAV_AUTOPILOT_INVALID
 constexpr std::uint8_t kStateActive = 4; // MAV_STATE_ACTIVE
 constexpr std::uint8_t kCompIdCamera = 100; // MAV_COMP_ID_CAMERA
+constexpr std::uint32_t kCapVideoStream = 256; // CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM
 constexpr std::uint32_t kCapTrackingPoint = 512; // CAMERA_CAP_FLAGS_HAS_TRACKING_POINT
 constexpr std::uint32_t kCapTrackingRectangle = 1024; // CAMERA_CAP_FLAGS_HAS_TRACKING_RECTANGLE
 // CAMERA_TRACKING_STATUS_FLAGS (a bitmask).
@@ -61,6 +76,8 @@ constexpr std::uint8_t kTrackingModeNone = 0;
 constexpr std::uint8_t kTrackingModePoint = 1;
 constexpr std::uint8_t kTrackingModeRectangle = 2;
 constexpr std::uint8_t kTargetDataInStatus = 4;
+constexpr std::uint8_t kVideoStreamTypeRtsp = 0; // VIDEO_STREAM_TYPE_RTSP
+constexpr std::uint16_t kVideoStreamRunning = 1; // VIDEO_STREAM_STATUS_FLAGS_RUNNING
 
 // What the parser needs to know of a message: its CRC_EXTRA and payload length.
 struct MessageInfo {
@@ -68,6 +85,7 @@ struct MessageInfo {
     const char *name;
     std::uint8_t crcExtra;
     std::uint8_t length; // with extension fields: the most a sender may send
+    std::uint8_t baseLength; // without them: the MAVLink 1 length (fixed there)
 };
 
 // The known messages, or nullptr.
@@ -77,6 +95,8 @@ const MessageInfo *messageInfo(std::uint32_t id);
 std::uint16_t crcAccumulate(std::uint8_t byte, std::uint16_t crc);
 std::uint16_t crc16(const std::uint8_t *data, std::size_t size, std::uint16_t crc = 0xFFFF);
 
+using SigningKey = std::array<std::uint8_t, 32>;
+
 struct Frame {
     int version = 2;
     std::uint8_t sequence = 0;
@@ -85,11 +105,37 @@ struct Frame {
     std::uint32_t messageId = 0;
     // The payload zero-extended to the message's full length (MAVLink 2 trims trailing zeros).
     std::vector<std::uint8_t> payload;
+    // MAVLink 2 signing: whether the frame carries a signature, its link id and timestamp (in
+    // 10 us since 2015-01-01), and the frame's bytes as received (for checkSignature).
+    bool isSigned = false;
+    std::uint8_t linkId = 0;
+    std::uint64_t timestamp = 0;
+    std::vector<std::uint8_t> raw;
 };
 
-// A MAVLink 2 frame of `payload` (trailing zero bytes trimmed, as the protocol asks).
-// The message must be known (its CRC_EXTRA is needed); returns an empty vector otherwise.
+// The signature of a MAVLink 2 frame, as the signing spec defines it: the first 6 bytes of
+// SHA-256(key, header and payload and CRC, link id, timestamp). `frame` is the whole frame up
+// to and including the CRC.
+std::array<std::uint8_t, 6> signature(const SigningKey &key, const std::uint8_t *frame,
+    std::size_t size, std::uint8_t linkId, std::uint64_t timestamp);
+// Whether a signed frame's signature matches `key`.
+bool checkSignature(const Frame &f, const SigningKey &key);
+
+// How to sign a frame being encoded.
+struct Sign {
+    SigningKey key{};
+    std::uint8_t linkId = 0;
+    std::uint64_t timestamp = 0;
+};
+
+// A MAVLink 2 frame of `payload` (trailing zero bytes trimmed, as the protocol asks), signed
+// when `sign` is given. The message must be known (its CRC_EXTRA is needed); returns an empty
+// vector otherwise.
 std::vector<std::uint8_t> encodeFrame(std::uint8_t sequence, std::uint8_t systemId,
+    std::uint8_t componentId, std::uint32_t messageId, const std::vector<std::uint8_t> &payload,
+    const Sign *sign = nullptr);
+// A MAVLink 1 frame: the base payload at its fixed length. Empty for messages above id 255.
+std::vector<std::uint8_t> encodeFrameV1(std::uint8_t sequence, std::uint8_t systemId,
     std::uint8_t componentId, std::uint32_t messageId, const std::vector<std::uint8_t> &payload);
 
 // What parseFrame found at the start of the input.
@@ -177,6 +223,46 @@ struct CommandLong {
 std::vector<std::uint8_t> pack(const CommandLong &m);
 CommandLong unpackCommandLong(const std::vector<std::uint8_t> &payload);
 
+struct CommandInt {
+    float param1 = 0, param2 = 0, param3 = 0, param4 = 0;
+    std::int32_t x = 0, y = 0;
+    float z = 0;
+    std::uint16_t command = 0;
+    std::uint8_t targetSystem = 0, targetComponent = 0;
+    std::uint8_t frame = 0, current = 0, autocontinue = 0;
+};
+std::vector<std::uint8_t> pack(const CommandInt &m);
+CommandInt unpackCommandInt(const std::vector<std::uint8_t> &payload);
+// COMMAND_INT as the equivalent COMMAND_LONG (x, y and z are params 5 to 7: the camera commands
+// carry no position).
+CommandLong toCommandLong(const CommandInt &m);
+
+struct MessageInterval {
+    std::int32_t intervalUs = 0; // -1: not sent; 0: not available
+    std::uint16_t messageId = 0;
+};
+std::vector<std::uint8_t> pack(const MessageInterval &m);
+MessageInterval unpackMessageInterval(const std::vector<std::uint8_t> &payload);
+
+struct ProtocolVersion {
+    std::uint16_t version = 200, minVersion = 100, maxVersion = 200;
+    std::array<std::uint8_t, 8> specVersionHash{}, libraryVersionHash{};
+};
+std::vector<std::uint8_t> pack(const ProtocolVersion &m);
+ProtocolVersion unpackProtocolVersion(const std::vector<std::uint8_t> &payload);
+
+struct VideoStreamInformation {
+    float framerate = 0;
+    std::uint32_t bitrate = 0;
+    std::uint16_t flags = 0, resolutionH = 0, resolutionV = 0, rotation = 0, hfov = 0;
+    std::uint8_t streamId = 1, count = 1, type = kVideoStreamTypeRtsp;
+    std::string name; // at most 32 bytes
+    std::string uri; // at most 160 bytes
+    std::uint8_t cameraDeviceId = 0;
+};
+std::vector<std::uint8_t> pack(const VideoStreamInformation &m);
+VideoStreamInformation unpackVideoStreamInformation(const std::vector<std::uint8_t> &payload);
+
 struct CommandAck {
     std::uint16_t command = 0;
     Result result = Result::Accepted;
@@ -214,5 +300,64 @@ struct CameraTrackingImageStatus {
 };
 std::vector<std::uint8_t> pack(const CameraTrackingImageStatus &m);
 CameraTrackingImageStatus unpackCameraTrackingImageStatus(const std::vector<std::uint8_t> &payload);
+
+// --- what a camera checks of what the network sends ---
+
+// A signing key from 64 hex digits; nullopt for anything else.
+std::optional<SigningKey> parseSigningKey(const std::string &hex);
+
+// Microseconds since the Unix epoch -> the signing timestamp (10 us since 2015-01-01 GMT).
+std::uint64_t signingTimestamp(std::int64_t unixMicroseconds);
+
+// MAVLink 2 signing as the spec (guide/message_signing.md) has it: an incoming frame is
+// accepted only when signed with the key, with a timestamp newer than the last one of the
+// same stream (system id, component id, link id), and for a new stream not more than a minute
+// behind the local timestamp; the local timestamp follows the wall clock and the newest
+// accepted timestamp. Outgoing frames get a timestamp that never goes backwards.
+class Signer
+{
+public:
+    enum class Verdict { Accepted, Unsigned, BadSignature, Replayed, TooOld };
+    explicit Signer(const SigningKey &key, std::uint8_t linkId = 0)
+        : key_(key)
+        , linkId_(linkId)
+    {
+    }
+    // `now`: the local wall clock as a signing timestamp.
+    Verdict check(const Frame &f, std::uint64_t now);
+    // The signing parameters for the next outgoing frame.
+    Sign next(std::uint64_t now);
+    static const char *name(Verdict v);
+
+private:
+    static constexpr std::size_t kMaxStreams = 256; // the oldest stream is forgotten past it
+    static constexpr std::uint64_t kNewStreamSlack = 6000000; // one minute in 10 us
+    SigningKey key_;
+    std::uint8_t linkId_;
+    std::uint64_t timestamp_ = 0; // the local timestamp: never goes backwards
+    std::map<std::tuple<std::uint8_t, std::uint8_t, std::uint8_t>, std::uint64_t> streams_;
+};
+
+// A list of system ids, "255,250" or ranges "240-255"; empty = every system. nullopt with
+// `error` set on a malformed list.
+std::optional<std::vector<std::uint8_t>> parseSystemList(
+    const std::string &text, std::string *error);
+
+// An IPv4 address or network, "192.168.1.10" or "10.0.0.0/8"; empty = every address.
+struct AddressFilter {
+    std::uint32_t network = 0, mask = 0; // host order
+    bool matches(std::uint32_t address) const { return (address & mask) == network; }
+};
+std::optional<AddressFilter> parseAddressFilter(const std::string &text, std::string *error);
+
+// SET_MESSAGE_INTERVAL's interval (us; -1 = off, 0 = the default) as a rate in Hz: nullopt
+// when it is not a number, negative other than -1, faster than `maxRate` or slower than
+// `minRate` (so that no later arithmetic overflows).
+std::optional<double> rateFromInterval(
+    float intervalUs, double defaultRate, double minRate, double maxRate);
+
+// A status period in nanoseconds for `rate` Hz, bounded to [1/maxRate s, maxPeriodNs] for any
+// rate (0, tiny, NaN) so that it fits the clock and never makes a zero poll timeout.
+std::int64_t periodNanoseconds(double rate, double maxRate, std::int64_t maxPeriodNs);
 
 } // namespace chtmavlink

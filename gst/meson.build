@@ -37,8 +37,11 @@ gio_dep = dependency('gio-2.0')
 
 # The MAVLink 2 framing and messages, without GStreamer, so that they have plain unit tests
 # and a fuzz target.
-chtmavlink_lib = static_library('chtmavlink', 'chtmavlink.cpp', pic : true)
-chtmavlink_dep = declare_dependency(link_with : chtmavlink_lib,
+# SHA-256 for message signing comes from GLib's GChecksum.
+glib_dep = dependency('glib-2.0')
+chtmavlink_lib = static_library('chtmavlink', 'chtmavlink.cpp', dependencies : [glib_dep],
+  pic : true)
+chtmavlink_dep = declare_dependency(link_with : chtmavlink_lib, dependencies : [glib_dep],
   include_directories : include_directories('.'))
 
 plugin_sources = files(
