@@ -53,6 +53,15 @@ GstEvent *gst_cht_command_event_new_add(
     return gst_event_new_custom(GST_EVENT_CUSTOM_UPSTREAM, s);
 }
 
+GstEvent *gst_cht_command_event_new_add_request(gdouble x, gdouble y, gdouble width, gdouble height,
+    gboolean normalized, const gchar *label, guint request_id)
+{
+    GstEvent *event = gst_cht_command_event_new_add(x, y, width, height, normalized, label);
+    gst_structure_set(
+        gst_event_writable_structure(event), "request-id", G_TYPE_UINT, request_id, nullptr);
+    return event;
+}
+
 GstEvent *gst_cht_command_event_new_remove(guint id)
 {
     return gst_event_new_custom(GST_EVENT_CUSTOM_UPSTREAM,
@@ -110,6 +119,9 @@ gboolean gst_cht_command_event_parse(GstEvent *event, GstChtCommand *command, gc
             return fail(error,
                 g_strdup_printf("add: the normalised box %g,%g %gx%g is not inside 0..1", c.x, c.y,
                     c.width, c.height));
+        if (gst_structure_has_field(s, "request-id")
+            && !gst_structure_get_uint(s, "request-id", &c.request_id))
+            return fail(error, g_strdup("add: field \"request-id\" must be a uint"));
         if (gst_structure_has_field(s, "label")) {
             c.label = gst_structure_get_string(s, "label");
             if (!c.label)
@@ -122,5 +134,47 @@ gboolean gst_cht_command_event_parse(GstEvent *event, GstChtCommand *command, gc
             return fail(error, g_strdup("remove: id 0 names no target (ids start at 1)"));
     }
     *command = c;
+    return TRUE;
+}
+
+namespace
+{
+constexpr const char *kOutcomeNames[] = {"started", "refused", "failed"};
+}
+
+GstEvent *gst_cht_command_result_event_new(
+    guint request_id, GstChtCommandOutcome outcome, guint id, const gchar *message)
+{
+    GstStructure *s = gst_structure_new(GST_CHT_COMMAND_RESULT_EVENT_NAME, "request-id",
+        G_TYPE_UINT, request_id, "outcome", G_TYPE_STRING, kOutcomeNames[outcome], "id",
+        G_TYPE_UINT, id, nullptr);
+    if (message)
+        gst_structure_set(s, "message", G_TYPE_STRING, message, nullptr);
+    return gst_event_new_custom(GST_EVENT_CUSTOM_DOWNSTREAM, s);
+}
+
+gboolean gst_cht_command_result_event_parse(GstEvent *event, GstChtCommandResult *result)
+{
+    g_return_val_if_fail(GST_IS_EVENT(event), FALSE);
+    g_return_val_if_fail(result != nullptr, FALSE);
+    if (GST_EVENT_TYPE(event) != GST_EVENT_CUSTOM_DOWNSTREAM
+        || !gst_event_has_name(event, GST_CHT_COMMAND_RESULT_EVENT_NAME))
+        return FALSE;
+    const GstStructure *s = gst_event_get_structure(event);
+    GstChtCommandResult r{};
+    const gchar *outcome = gst_structure_get_string(s, "outcome");
+    if (!gst_structure_get_uint(s, "request-id", &r.request_id) || r.request_id == 0 || !outcome
+        || !gst_structure_get_uint(s, "id", &r.id))
+        return FALSE;
+    bool known = false;
+    for (int i = 0; i < 3; ++i)
+        if (std::strcmp(outcome, kOutcomeNames[i]) == 0) {
+            r.outcome = static_cast<GstChtCommandOutcome>(i);
+            known = true;
+        }
+    if (!known || (r.outcome == GST_CHT_COMMAND_STARTED) != (r.id != 0))
+        return FALSE;
+    r.message = gst_structure_get_string(s, "message");
+    *result = r;
     return TRUE;
 }

@@ -109,8 +109,8 @@ void CommandInbox::replace(std::vector<BoxRequest> boxes, const std::string &ori
     nextId_ += static_cast<std::uint32_t>(replacement_.size());
 }
 
-std::uint32_t CommandInbox::add(
-    const BoxRequest &request, const std::string &origin, std::string *problem)
+std::uint32_t CommandInbox::add(const BoxRequest &request, const std::string &origin,
+    std::string *problem, std::uint32_t requestId)
 {
     std::lock_guard<std::mutex> lock(mutex_);
     const bool sized = frameWidth_ > 0 && frameHeight_ > 0;
@@ -141,7 +141,7 @@ std::uint32_t CommandInbox::add(
         }
     }
     const std::uint32_t id = nextId_++;
-    queue_.push_back(Command{Command::Kind::Add, id, request, origin});
+    queue_.push_back(Command{Command::Kind::Add, id, request, origin, requestId});
     return id;
 }
 

@@ -44,6 +44,7 @@ struct Command {
     std::uint32_t id = 0; // Add: the new target's id; Remove: the target's
     BoxRequest box; // Add
     std::string origin; // for the log: "roi", "signal", "mouse", "event", ...
+    std::uint32_t requestId = 0; // Add: the sender's request id to echo back (0 = none)
 };
 
 using TargetBoxes = std::vector<std::pair<std::uint32_t, cht::Box>>;
@@ -58,7 +59,9 @@ public:
     void replace(const std::vector<cht::Box> &boxes, const std::string &origin = "roi");
     // Queues a new target; returns its id, or 0 with `problem` set when the box is empty or
     // (once a frame has been seen) lies outside the frame.
-    std::uint32_t add(const BoxRequest &box, const std::string &origin, std::string *problem);
+    // `requestId` travels with the command to the streaming thread (see Command).
+    std::uint32_t add(const BoxRequest &box, const std::string &origin, std::string *problem,
+        std::uint32_t requestId = 0);
     // Queues the removal of target `id`; false when no such target exists or waits.
     bool remove(std::uint32_t id, const std::string &origin);
     void clear(const std::string &origin);

@@ -322,7 +322,7 @@ static gboolean gst_color_hist_track_command_event(GstColorHistTrack *self, GstE
     if (ok && c.action == GST_CHT_COMMAND_ADD) {
         ok = self->priv->inbox.add(
                  chtgst::BoxRequest{c.x, c.y, c.width, c.height, c.normalized != FALSE}, "event",
-                 &problem)
+                 &problem, c.request_id)
             != 0;
     } else if (ok && c.action == GST_CHT_COMMAND_REMOVE) {
         ok = self->priv->inbox.remove(c.id, "event");
@@ -523,9 +523,11 @@ const cht::ImageView *trackerView(State &st, const cht::ImageView &view, chtgst:
     return &st.scaled.view();
 }
 
-// Applies the inbox's commands (boxes in the video's pixels, or normalised to it).
-void applyCommands(
-    GstColorHistTrack *self, State &st, const cht::ImageView &view, chtgst::Outbox &out)
+// Applies the inbox's commands (boxes in the video's pixels, or normalised to it). An add with
+// a request id gets a colorhisttrack-command-result event in `results`, pushed downstream
+// before this frame.
+void applyCommands(GstColorHistTrack *self, State &st, const cht::ImageView &view,
+    chtgst::Outbox &out, std::vector<GstEvent *> &results)
 {
     const int vw = GST_VIDEO_INFO_WIDTH(&st.info), vh = GST_VIDEO_INFO_HEIGHT(&st.info);
     for (const Command &c : self->priv->inbox.take()) {
@@ -541,12 +543,21 @@ void applyCommands(
             break;
         case Command::Kind::Add: {
             const cht::Box box = c.box.toPixels(vw, vh);
-            if (cht::Status s = st.tracker->add(c.id, view, toTracker(st, box)); s)
+            const cht::Status s = st.tracker->add(c.id, view, toTracker(st, box));
+            if (s)
                 GST_INFO_OBJECT(self, "target %u started at %s (%s)", c.id,
                     cht::formatBoxList({box}).c_str(), c.origin.c_str());
             else
                 out.warnings.push_back("target " + std::to_string(c.id) + " from " + c.origin
                     + " not started: " + s.message());
+            if (c.requestId != 0) {
+                const bool badBox = s.code() == cht::StatusCode::EmptyBox
+                    || s.code() == cht::StatusCode::BoxOutsideImage;
+                results.push_back(gst_cht_command_result_event_new(c.requestId,
+                    s ? GST_CHT_COMMAND_STARTED
+                      : (badBox ? GST_CHT_COMMAND_REFUSED : GST_CHT_COMMAND_FAILED),
+                    s ? c.id : 0, s ? nullptr : s.message().c_str()));
+            }
             break;
         }
         }
@@ -652,7 +663,8 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         out.post(GST_ELEMENT(self));
         return GST_FLOW_OK;
     }
-    applyCommands(self, st, *tracked, out);
+    std::vector<GstEvent *> results;
+    applyCommands(self, st, *tracked, out, results);
     const std::vector<chtgst::RoiEntry> detections = settings.seedRoiType.empty()
         ? std::vector<chtgst::RoiEntry>{}
         : chtgst::roisOf(buf, g_quark_from_string(settings.seedRoiType.c_str()));
@@ -691,6 +703,9 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         out.messages.push_back(m);
     priv->inbox.publish(videoBoxes(st), view.width, view.height);
     out.post(GST_ELEMENT(self));
+    // After publish(), so that a sender removing the target it was just told of finds it.
+    for (GstEvent *e : results)
+        gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans), e);
     return GST_FLOW_OK;
 }
 

@@ -185,6 +185,59 @@ TEST(ChtCommand, ColorHistTrackObeysTheEvent)
 
 // A ground station may send its rectangle before the first frame: the normalised box waits in
 // the inbox and is converted with the first frame's size.
+// Issue 20: a sender knows its own target by the request id colorhisttrack echoes back, not by
+// guessing boxes (mavlinkcamera adopted an application's target that way).
+TEST(ChtCommand, ColorHistTrackEchoesTheRequestIdOfAnAdd)
+{
+    GstChtCommand c{};
+    ASSERT_EQ(
+        parseError(gst_cht_command_event_new_add_request(0.1, 0.1, 0.2, 0.2, TRUE, "m", 77), &c),
+        "");
+    EXPECT_EQ(c.request_id, 77u);
+    ASSERT_EQ(parseError(gst_cht_command_event_new_add(0.1, 0.1, 0.2, 0.2, TRUE, nullptr), &c), "");
+    EXPECT_EQ(c.request_id, 0u);
+
+    // tracker-width=64: a one-pixel box is empty where the tracker works, so it is refused.
+    GstHarness *h = gst_harness_new_parse("colorhisttrack tracker-width=64");
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::RGB, 320, 240).c_str());
+    cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 5, 1, 3));
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    while (GstEvent *e = gst_harness_try_pull_event(h))
+        gst_event_unref(e);
+    EXPECT_TRUE(gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add_request(0.25, 0.25, 0.25, 0.25, TRUE, "m", 5)));
+    EXPECT_TRUE(gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add_request(0.5, 0.5, 1.0 / 320, 1.0 / 240, TRUE, "m", 6)));
+    EXPECT_TRUE(gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add(0.1, 0.1, 0.2, 0.2, TRUE, nullptr))); // no request id
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 1, PixelFormat::RGB)));
+    std::vector<GstChtCommandResult> results;
+    while (GstEvent *e = gst_harness_try_pull_event(h)) {
+        GstChtCommandResult r;
+        if (gst_cht_command_result_event_parse(e, &r)) {
+            EXPECT_EQ(GST_EVENT_TYPE(e), GST_EVENT_CUSTOM_DOWNSTREAM);
+            results.push_back(r);
+        }
+        gst_event_unref(e);
+    }
+    ASSERT_EQ(results.size(), 2u) << "one result per add with a request id";
+    EXPECT_EQ(results[0].request_id, 5u);
+    EXPECT_EQ(results[0].outcome, GST_CHT_COMMAND_STARTED);
+    EXPECT_EQ(results[0].id, 1u);
+    EXPECT_EQ(results[1].request_id, 6u);
+    EXPECT_EQ(results[1].outcome, GST_CHT_COMMAND_REFUSED);
+    EXPECT_EQ(results[1].id, 0u);
+    gst_harness_teardown(h);
+
+    GstEvent *bad = gst_cht_command_result_event_new(0, GST_CHT_COMMAND_STARTED, 3, nullptr);
+    GstChtCommandResult r;
+    EXPECT_FALSE(gst_cht_command_result_event_parse(bad, &r)) << "request id 0";
+    gst_event_unref(bad);
+    bad = gst_cht_command_result_event_new(4, GST_CHT_COMMAND_STARTED, 0, nullptr);
+    EXPECT_FALSE(gst_cht_command_result_event_parse(bad, &r)) << "started without an id";
+    gst_event_unref(bad);
+}
+
 TEST(ChtCommand, NormalisedAddBeforeCapsStartsOnTheFirstFrame)
 {
     cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 4, 1, 11));
