@@ -8,25 +8,40 @@
  *
  * Makes the pipeline a MAVLink 2 camera component (MAV_TYPE_CAMERA) with visual tracking, for
  * ground stations and autopilots that speak the MAVLink camera protocol. Place it after
- * `colorhisttrack`; frames pass unchanged. It sends HEARTBEAT once a second, answers
- * `MAV_CMD_REQUEST_MESSAGE` (CAMERA_INFORMATION) and `MAV_CMD_REQUEST_CAMERA_INFORMATION` with
- * the tracking capability flags, and accepts `MAV_CMD_CAMERA_TRACK_RECTANGLE`,
- * `MAV_CMD_CAMERA_TRACK_POINT` (a box of `point-size` around the point unless the command
- * gives a radius) and `MAV_CMD_CAMERA_STOP_TRACKING`, each answered with `COMMAND_ACK`. A
- * track command starts a target in the upstream `colorhisttrack` with a
- * `colorhisttrack-command` upstream event (and removes the one it started before); stop
- * removes it. `CAMERA_TRACKING_IMAGE_STATUS` goes out `status-rate` times a second with the
- * box in 0..1 coordinates: ACTIVE while the target is tracked, COASTING (with the last box)
- * while it is lost, IDLE when nothing is tracked. `MAV_CMD_SET_MESSAGE_INTERVAL` for the
- * status changes the rate.
+ * `colorhisttrack`; frames pass unchanged. It sends HEARTBEAT once a second and answers
+ * `COMMAND_LONG` and `COMMAND_INT` with `COMMAND_ACK` to the sender (in MAVLink 1 to a MAVLink
+ * 1 sender): `MAV_CMD_REQUEST_MESSAGE` (CAMERA_INFORMATION, CAMERA_TRACKING_IMAGE_STATUS,
+ * VIDEO_STREAM_INFORMATION, MESSAGE_INTERVAL, PROTOCOL_VERSION),
+ * `MAV_CMD_REQUEST_CAMERA_INFORMATION`, `MAV_CMD_REQUEST_VIDEO_STREAM_INFORMATION`,
+ * `MAV_CMD_REQUEST_PROTOCOL_VERSION`, `MAV_CMD_GET_MESSAGE_INTERVAL`,
+ * `MAV_CMD_SET_MESSAGE_INTERVAL` (for the status), `MAV_CMD_CAMERA_TRACK_RECTANGLE`,
+ * `MAV_CMD_CAMERA_TRACK_POINT` (a square of twice the radius, a fraction of the image width;
+ * radius 0 is one pixel) and `MAV_CMD_CAMERA_STOP_TRACKING`. Camera commands for another
+ * target camera id than 0 or `component-id` are denied.
  *
- * Over UDP the element binds `bind-port` and sends to `remote-host`:`remote-port` when set,
- * and to the last address a valid MAVLink packet came from, so a ground station that goes
- * away and comes back (on any port) is served again. Over a serial line (`device`,
- * `baud-rate`, raw 8N1) it reads and writes the same frames; a device that vanishes is
- * reopened. Packets with a bad checksum or framing are ignored and counted in
- * `bad-packets`; packets for another component or of messages it does not use are ignored
- * and counted in `foreign-packets`. All I/O runs in a thread of its own, never in the
+ * A track command sends an add with a request id upstream in a `colorhisttrack-command`
+ * event; colorhisttrack answers with a `colorhisttrack-command-result` event on the next
+ * frame, and only then is the command acked: ACCEPTED once the target runs (the one started
+ * before is removed then, so a refused command leaves it tracked), DENIED for a box the
+ * tracker cannot use. One track command is in flight at a time; others meanwhile get
+ * TEMPORARILY_REJECTED, so a burst cannot pile up targets. Only targets it started itself are
+ * ever reported or stopped. `CAMERA_TRACKING_IMAGE_STATUS` goes out `status-rate` times a
+ * second while tracking with the box in 0..1 coordinates: ACTIVE while the target is tracked,
+ * COASTING (with the last box) while it is lost, one IDLE when tracking ends; while idle only
+ * after a ground station set an interval with SET_MESSAGE_INTERVAL. With `video-uri` it
+ * advertises the video stream (CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM, VIDEO_STREAM_INFORMATION).
+ *
+ * Over UDP the element binds `bind-address`:`bind-port` and sends to `remote-host`:
+ * `remote-port` when set, and to every ground station heard from in the last 10 s (up to 8),
+ * so several are served at once and one that comes back on another port is served again.
+ * The default bind address 0.0.0.0 is every interface, as ground stations expect: anyone who
+ * reaches the port may command the camera unless `signing-key` (MAVLink 2 message signing:
+ * unsigned frames, bad signatures and replayed timestamps are refused), `allowed-systems` or
+ * `allowed-address` say otherwise; refusals are counted in `refused-packets`. Over a serial
+ * line (`device`, a terminal; `baud-rate`, raw 8N1) it reads and writes the same frames; a
+ * device that vanishes is reopened. Packets with a bad checksum or framing are ignored and
+ * counted in `bad-packets`; packets for another component or of messages it does not use are
+ * ignored and counted in `foreign-packets`. All I/O runs in a thread of its own, never in the
  * streaming thread.
  *
  * ## Example launch line
@@ -67,6 +82,7 @@
 #include <vector>
 
 #include "chtcommand.h"
+#include "chtinbox.h"
 #include "chtmavlink.h"
 #include "chtserial.h"
 
@@ -85,11 +101,25 @@ constexpr guint kDefaultRemotePort = 14550;
 constexpr guint kDefaultBaudRate = 57600;
 constexpr guint kDefaultSystemId = 1;
 constexpr guint kDefaultComponentId = mav::kCompIdCamera;
+// "Component ids 1-6 should never be used for MAVLink cameras" (they name autopilot cameras).
+constexpr guint kMinComponentId = 7;
 constexpr double kDefaultStatusRate = 10.0;
 constexpr double kMaxStatusRate = 100.0;
+// The slowest status SET_MESSAGE_INTERVAL may ask for (one an hour), and the longest period
+// the status-rate property turns into, so that no period overflows the clock.
+constexpr double kMinRequestedRate = 1.0 / 3600.0;
+constexpr std::int64_t kMaxStatusPeriodNs = 3600LL * 1000000000LL;
 constexpr double kDefaultPointSize = 0.1;
 constexpr auto kHeartbeatInterval = std::chrono::seconds(1);
 constexpr auto kReopenInterval = std::chrono::milliseconds(500);
+// How long a track command waits for colorhisttrack's answer before it is acked anyway.
+constexpr auto kRequestTimeout = std::chrono::milliseconds(1500);
+// Ground stations served at once (each sends a heartbeat a second); one not heard from for
+// kPeerTimeout is dropped, and a new one beyond kMaxPeers replaces the longest silent.
+constexpr std::size_t kMaxPeers = 8;
+constexpr auto kPeerTimeout = std::chrono::seconds(10);
+// A datagram can hold 65,507 bytes of UDP payload; read it whole so that no frame is cut.
+constexpr std::size_t kDatagramSize = 65535;
 
 enum {
     PROP_0,
@@ -104,11 +134,16 @@ enum {
     PROP_COMPONENT_ID,
     PROP_STATUS_RATE,
     PROP_POINT_SIZE,
+    PROP_SIGNING_KEY,
+    PROP_ALLOWED_SYSTEMS,
+    PROP_ALLOWED_ADDRESS,
+    PROP_VIDEO_URI,
     PROP_BOUND_PORT,
     PROP_PACKETS_RECEIVED,
     PROP_PACKETS_SENT,
     PROP_BAD_PACKETS,
     PROP_FOREIGN_PACKETS,
+    PROP_REFUSED_PACKETS,
 };
 
 using Clock = std::chrono::steady_clock;
@@ -125,24 +160,42 @@ struct Settings {
     guint componentId = kDefaultComponentId;
     double statusRate = kDefaultStatusRate;
     double pointSize = kDefaultPointSize;
+    std::optional<mav::SigningKey> signingKey;
+    std::string allowedSystemsText;
+    std::vector<std::uint8_t> allowedSystems; // empty: every system
+    std::string allowedAddressText;
+    mav::AddressFilter allowedAddress; // mask 0: every address
+    std::string videoUri;
 };
 
-// An add pushed upstream whose target has not shown up yet: colorhisttrack gives it an id
-// above `afterId` and, on its first frame, exactly this pixel box.
-struct PendingAdd {
-    guint afterId = 0;
-    long x = 0, y = 0, width = 0, height = 0;
-    bool wanted = true; // false: stopped or replaced before it showed up; remove it then
-    int framesWaited = 0;
+// Where a frame came from, and so where its answer goes.
+struct Sender {
+    sockaddr_storage address{};
+    socklen_t length = 0; // 0: the serial line
+    int version = 2;
+    std::uint8_t systemId = 0, componentId = 0;
+};
+
+// A track command sent upstream, waiting for colorhisttrack's colorhisttrack-command-result.
+struct Request {
+    guint requestId = 0;
+    mav::CommandLong command;
+    Sender sender;
+    Clock::time_point deadline;
+    std::uint8_t mode = mav::kTrackingModeNone;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    std::optional<mav::Result> answer; // set by the streaming thread
+    guint framesSince = 0;
 };
 
 // What the ground station asked for and what the frames show of it. Guarded by trackMutex.
 struct Track {
-    enum class Phase { Idle, Requested, Tracking, Lost } phase = Phase::Idle;
+    enum class Phase { Idle, Tracking, Lost } phase = Phase::Idle;
     std::uint8_t mode = mav::kTrackingModeNone;
-    guint id = 0; // colorhisttrack's id of our target once seen
+    guint id = 0; // colorhisttrack's id of our target (from the result event)
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0; // normalised box
-    std::vector<PendingAdd> pending;
+    std::optional<Request> request; // at most one in flight: a burst cannot pile up targets
+    std::vector<guint> abandoned; // request ids answered without colorhisttrack (bounded)
 };
 
 struct Counters {
@@ -150,6 +203,14 @@ struct Counters {
     std::atomic<guint64> sent{0};
     std::atomic<guint64> bad{0};
     std::atomic<guint64> foreign{0};
+    std::atomic<guint64> refused{0};
+};
+
+struct Peer {
+    sockaddr_storage address{};
+    socklen_t length = 0;
+    Clock::time_point lastHeard;
+    int version = 2;
 };
 
 // The link, touched only by start/stop and the I/O thread between them.
@@ -158,9 +219,11 @@ struct Link {
     bool udp = true;
     std::optional<sockaddr_storage> remote;
     socklen_t remoteLength = 0;
-    std::optional<sockaddr_storage> peer; // the last sender
-    socklen_t peerLength = 0;
+    std::vector<Peer> peers; // ground stations heard from (udp)
+    int lineVersion = 2; // of the last frame on the serial line
     mav::Parser parser;
+    std::optional<mav::Signer> signer;
+    std::vector<std::uint8_t> buffer = std::vector<std::uint8_t>(kDatagramSize);
     std::uint8_t sequence = 0;
     bool vanished = false;
     Clock::time_point lastReopen;
@@ -208,19 +271,29 @@ bool unitInterval(float v)
     return std::isfinite(v) && v >= 0.0f && v <= 1.0f;
 }
 
+std::uint64_t signingNow()
+{
+    return mav::signingTimestamp(g_get_real_time());
+}
+
 } // namespace
 
 struct GstMavlinkCameraPrivate {
-    // Lock order: settingsMutex and trackMutex are never held together, nor while posting a
-    // message or pushing an event.
+    // Lock order: settingsMutex, trackMutex and warningsMutex are never held together, nor
+    // while posting a message or pushing an event.
     std::mutex settingsMutex;
     Settings settings;
     std::mutex trackMutex;
     Track track;
     int width = 0, height = 0; // of the negotiated caps (trackMutex)
-    guint maxIdSeen = 0; // trackMutex
+    double framerate = 0; // trackMutex
+    std::mutex warningsMutex;
+    std::vector<std::string> earlyWarnings; // refused values set before there was a bus
     Counters counters;
     std::atomic<guint> boundPort{0};
+    std::atomic<guint> nextRequestId{1};
+    // Whether a ground station asked for the status while idle (SET_MESSAGE_INTERVAL).
+    std::atomic<bool> idleStatus{false};
     // The I/O thread and its link.
     std::thread io;
     std::atomic<bool> quit{false};
@@ -253,82 +326,174 @@ GType gst_mavlink_camera_transport_get_type(void)
 namespace
 {
 
+// --- refused settings ---
+
+bool hasBus(GstMavlinkCamera *self)
+{
+    GstBus *bus = gst_element_get_bus(GST_ELEMENT(self));
+    if (bus)
+        gst_object_unref(bus);
+    return bus != nullptr;
+}
+
+// A refused property value: to the log (gst-launch prints it) and as a warning message on the
+// bus, kept until the element has one.
+void refuseValue(GstMavlinkCamera *self, const std::string &what, const std::string &why)
+{
+    g_warning("mavlinkcamera: %s (%s)", what.c_str(), why.c_str());
+    const std::string text = what + ": " + why;
+    if (hasBus(self)) {
+        GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", text.c_str()), (nullptr));
+        return;
+    }
+    std::lock_guard<std::mutex> lock(self->priv->warningsMutex);
+    self->priv->earlyWarnings.push_back(text);
+}
+
+void postEarlyWarnings(GstMavlinkCamera *self)
+{
+    if (!hasBus(self))
+        return;
+    std::vector<std::string> early;
+    {
+        std::lock_guard<std::mutex> lock(self->priv->warningsMutex);
+        early.swap(self->priv->earlyWarnings);
+    }
+    for (const std::string &w : early)
+        GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", w.c_str()), (nullptr));
+}
+
 // --- sending (I/O thread) ---
 
-void sendMessage(GstMavlinkCamera *self, std::uint32_t id, const std::vector<std::uint8_t> &payload)
+std::vector<std::uint8_t> frameFor(GstMavlinkCameraPrivate *priv, std::uint32_t id,
+    const std::vector<std::uint8_t> &payload, int version)
+{
+    Link &link = priv->link;
+    const auto system = static_cast<std::uint8_t>(priv->active.systemId);
+    const auto component = static_cast<std::uint8_t>(priv->active.componentId);
+    if (link.signer) {
+        const mav::Sign sign = link.signer->next(signingNow());
+        return mav::encodeFrame(link.sequence++, system, component, id, payload, &sign);
+    }
+    // A MAVLink 1 peer is answered in MAVLink 1 where the message exists there.
+    if (version == 1 && id <= 255)
+        return mav::encodeFrameV1(link.sequence++, system, component, id, payload);
+    return mav::encodeFrame(link.sequence++, system, component, id, payload);
+}
+
+void sendTo(GstMavlinkCameraPrivate *priv, const std::vector<std::uint8_t> &frame,
+    const sockaddr_storage &a, socklen_t l)
+{
+    if (::sendto(priv->link.fd, frame.data(), frame.size(), MSG_NOSIGNAL,
+            reinterpret_cast<const sockaddr *>(&a), l)
+        == static_cast<ssize_t>(frame.size()))
+        ++priv->counters.sent;
+}
+
+void writeLine(GstMavlinkCameraPrivate *priv, const std::vector<std::uint8_t> &frame)
+{
+    // Non-blocking: a frame the line cannot take now is dropped whole or cut; the receiver's
+    // parser resynchronises on the next frame.
+    if (::write(priv->link.fd, frame.data(), frame.size()) == static_cast<ssize_t>(frame.size()))
+        ++priv->counters.sent;
+}
+
+// To remote-host and every ground station being served.
+void broadcast(GstMavlinkCamera *self, std::uint32_t id, const std::vector<std::uint8_t> &payload)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     Link &link = priv->link;
     if (link.fd < 0)
         return;
-    const std::vector<std::uint8_t> frame
-        = mav::encodeFrame(link.sequence++, static_cast<std::uint8_t>(priv->active.systemId),
-            static_cast<std::uint8_t>(priv->active.componentId), id, payload);
-    if (link.udp) {
-        auto sendTo = [&](const sockaddr_storage &a, socklen_t l) {
-            if (::sendto(link.fd, frame.data(), frame.size(), MSG_NOSIGNAL,
-                    reinterpret_cast<const sockaddr *>(&a), l)
-                == static_cast<ssize_t>(frame.size()))
-                ++priv->counters.sent;
-        };
-        if (link.remote)
-            sendTo(*link.remote, link.remoteLength);
-        if (link.peer
-            && !(link.remote
-                && sameAddress(*link.peer, link.peerLength, *link.remote, link.remoteLength)))
-            sendTo(*link.peer, link.peerLength);
-    } else {
-        // Non-blocking: a frame the line cannot take now is dropped whole or cut; the
-        // receiver's parser resynchronises on the next frame.
-        if (::write(link.fd, frame.data(), frame.size()) == static_cast<ssize_t>(frame.size()))
-            ++priv->counters.sent;
+    if (!link.udp) {
+        writeLine(priv, frameFor(priv, id, payload, link.lineVersion));
+        return;
     }
+    if (link.remote)
+        sendTo(priv, frameFor(priv, id, payload, 2), *link.remote, link.remoteLength);
+    for (const Peer &p : link.peers)
+        if (!(link.remote && sameAddress(p.address, p.length, *link.remote, link.remoteLength)))
+            sendTo(priv, frameFor(priv, id, payload, p.version), p.address, p.length);
 }
 
-void sendStatus(GstMavlinkCamera *self)
+// To the sender of a request only, in its MAVLink version.
+void reply(GstMavlinkCamera *self, const Sender &to, std::uint32_t id,
+    const std::vector<std::uint8_t> &payload)
+{
+    GstMavlinkCameraPrivate *priv = self->priv;
+    if (priv->link.fd < 0)
+        return;
+    const std::vector<std::uint8_t> frame = frameFor(priv, id, payload, to.version);
+    if (to.length == 0)
+        writeLine(priv, frame);
+    else
+        sendTo(priv, frame, to.address, to.length);
+}
+
+mav::CameraTrackingImageStatus currentStatus(GstMavlinkCameraPrivate *priv, bool &idle)
 {
     mav::CameraTrackingImageStatus s;
     const float nan = std::nanf("");
     s.pointX = s.pointY = s.radius = nan;
     s.recTopX = s.recTopY = s.recBottomX = s.recBottomY = nan;
-    {
-        std::lock_guard<std::mutex> lock(self->priv->trackMutex);
-        const Track &t = self->priv->track;
-        if (t.phase != Track::Phase::Idle) {
-            s.trackingStatus
-                = t.phase == Track::Phase::Lost ? mav::kTrackingCoasting : mav::kTrackingActive;
-            s.trackingMode = t.mode;
-            s.targetData = mav::kTargetDataInStatus;
-            s.recTopX = static_cast<float>(t.x0);
-            s.recTopY = static_cast<float>(t.y0);
-            s.recBottomX = static_cast<float>(t.x1);
-            s.recBottomY = static_cast<float>(t.y1);
-            if (t.mode == mav::kTrackingModePoint) {
-                s.pointX = static_cast<float>((t.x0 + t.x1) / 2);
-                s.pointY = static_cast<float>((t.y0 + t.y1) / 2);
-                s.radius = static_cast<float>((t.x1 - t.x0) / 2);
-            }
+    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    const Track &t = priv->track;
+    idle = t.phase == Track::Phase::Idle;
+    if (!idle) {
+        s.trackingStatus
+            = t.phase == Track::Phase::Lost ? mav::kTrackingCoasting : mav::kTrackingActive;
+        s.trackingMode = t.mode;
+        s.targetData = mav::kTargetDataInStatus;
+        s.recTopX = static_cast<float>(t.x0);
+        s.recTopY = static_cast<float>(t.y0);
+        s.recBottomX = static_cast<float>(t.x1);
+        s.recBottomY = static_cast<float>(t.y1);
+        if (t.mode == mav::kTrackingModePoint) {
+            s.pointX = static_cast<float>((t.x0 + t.x1) / 2);
+            s.pointY = static_cast<float>((t.y0 + t.y1) / 2);
+            s.radius = static_cast<float>((t.x1 - t.x0) / 2);
         }
     }
-    sendMessage(self, mav::kMsgCameraTrackingImageStatus, mav::pack(s));
+    return s;
 }
 
-void sendCameraInformation(GstMavlinkCamera *self)
+mav::CameraInformation cameraInformation(GstMavlinkCameraPrivate *priv)
 {
     mav::CameraInformation info;
     info.timeBootMs = static_cast<std::uint32_t>(
-        std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - self->priv->started)
+        std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - priv->started)
             .count());
-    info.firmwareVersion = 1u << 8; // 0.1.0: (dev << 24) | (patch << 16) | (minor << 8) | major
+    info.firmwareVersion = 2u << 8; // 0.2.0: (dev << 24) | (patch << 16) | (minor << 8) | major
+    // "Use NaN if not known": the element knows nothing of the lens or the sensor.
+    info.focalLength = info.sensorSizeH = info.sensorSizeV = std::nanf("");
     info.flags = mav::kCapTrackingPoint | mav::kCapTrackingRectangle;
+    if (!priv->active.videoUri.empty())
+        info.flags |= mav::kCapVideoStream;
     info.vendorName = "colorhisttrack";
     info.modelName = "mavlinkcamera";
-    {
-        std::lock_guard<std::mutex> lock(self->priv->trackMutex);
-        info.resolutionH = static_cast<std::uint16_t>(self->priv->width);
-        info.resolutionV = static_cast<std::uint16_t>(self->priv->height);
-    }
-    sendMessage(self, mav::kMsgCameraInformation, mav::pack(info));
+    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    info.resolutionH = static_cast<std::uint16_t>(priv->width);
+    info.resolutionV = static_cast<std::uint16_t>(priv->height);
+    return info;
+}
+
+mav::VideoStreamInformation videoStreamInformation(GstMavlinkCameraPrivate *priv)
+{
+    mav::VideoStreamInformation v;
+    const std::string &uri = priv->active.videoUri;
+    v.type = g_str_has_prefix(uri.c_str(), "udp://") ? 1 // VIDEO_STREAM_TYPE_RTPUDP
+        : g_str_has_prefix(uri.c_str(), "tcp://")    ? 2 // VIDEO_STREAM_TYPE_TCP_MPEG
+                                                     : mav::kVideoStreamTypeRtsp;
+    v.flags = mav::kVideoStreamRunning;
+    v.streamId = 1;
+    v.count = 1;
+    v.name = "colorhisttrack";
+    v.uri = uri;
+    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    v.resolutionH = static_cast<std::uint16_t>(priv->width);
+    v.resolutionV = static_cast<std::uint16_t>(priv->height);
+    v.framerate = static_cast<float>(priv->framerate);
+    return v;
 }
 
 // --- commands (I/O thread) ---
@@ -338,167 +503,351 @@ gboolean pushUpstream(GstMavlinkCamera *self, GstEvent *event)
     return gst_pad_push_event(GST_BASE_TRANSFORM_SINK_PAD(self), event);
 }
 
-// Starts tracking the normalised box (x0,y0)-(x1,y1) in the upstream colorhisttrack.
-mav::Result startTracking(
-    GstMavlinkCamera *self, double x0, double y0, double x1, double y1, std::uint8_t mode)
+double statusRate(GstMavlinkCameraPrivate *priv)
+{
+    std::lock_guard<std::mutex> lock(priv->settingsMutex);
+    return priv->settings.statusRate;
+}
+
+// The camera id of a camera command: 0 (every camera) or ours.
+bool forThisCamera(GstMavlinkCameraPrivate *priv, float cameraId)
+{
+    return cameraId == 0.0f || cameraId == static_cast<float>(priv->active.componentId);
+}
+
+// Sends an add for the normalised box upstream; the ACK waits for colorhisttrack's answer
+// (see gst_mavlink_camera_sink_event). Returns a result only when it is known now.
+std::optional<mav::Result> startTracking(GstMavlinkCamera *self, const mav::CommandLong &c,
+    const Sender &sender, double x0, double y0, double x1, double y1, std::uint8_t mode)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
-    guint previous = 0;
-    PendingAdd add;
+    const guint requestId = priv->nextRequestId++;
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
         if (priv->width <= 0)
             return mav::Result::TemporarilyRejected; // no frame size yet
+        // The box as colorhisttrack rounds it: under a pixel either way is no box.
+        if (chtgst::BoxRequest{x0, y0, x1 - x0, y1 - y0, true}
+                .toPixels(priv->width, priv->height)
+                .empty()) {
+            GST_WARNING_OBJECT(self, "box %g,%g-%g,%g denied: under a pixel", x0, y0, x1, y1);
+            return mav::Result::Denied;
+        }
         Track &t = priv->track;
-        if (t.phase == Track::Phase::Tracking || t.phase == Track::Phase::Lost)
-            previous = t.id;
-        for (PendingAdd &p : t.pending)
-            p.wanted = false;
-        // The box as colorhisttrack rounds it (see its command event handler).
-        const double w = priv->width, h = priv->height;
-        add.afterId = priv->maxIdSeen;
-        add.x = std::lround(x0 * w);
-        add.y = std::lround(y0 * h);
-        add.width = std::max(1L, std::lround((x1 - x0) * w));
-        add.height = std::max(1L, std::lround((y1 - y0) * h));
-        t.phase = Track::Phase::Idle;
-        t.id = 0;
+        if (t.request) {
+            // One at a time: a burst cannot queue targets colorhisttrack must learn.
+            GST_DEBUG_OBJECT(self, "busy with request %u", t.request->requestId);
+            return mav::Result::TemporarilyRejected;
+        }
+        Request r;
+        r.requestId = requestId;
+        r.command = c;
+        r.sender = sender;
+        r.deadline = Clock::now() + kRequestTimeout;
+        r.mode = mode;
+        r.x0 = x0;
+        r.y0 = y0;
+        r.x1 = x1;
+        r.y1 = y1;
+        t.request = r;
     }
-    if (previous)
-        pushUpstream(self, gst_cht_command_event_new_remove(previous));
-    if (!pushUpstream(
-            self, gst_cht_command_event_new_add(x0, y0, x1 - x0, y1 - y0, TRUE, "mavlink"))) {
+    if (!pushUpstream(self,
+            gst_cht_command_event_new_add_request(
+                x0, y0, x1 - x0, y1 - y0, TRUE, "mavlink", requestId))) {
         GST_WARNING_OBJECT(self, "no colorhisttrack upstream took the target");
+        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        if (priv->track.request && priv->track.request->requestId == requestId)
+            priv->track.request.reset();
         return mav::Result::Failed;
     }
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
-    Track &t = priv->track;
-    t.phase = Track::Phase::Requested;
-    t.mode = mode;
-    t.x0 = x0;
-    t.y0 = y0;
-    t.x1 = x1;
-    t.y1 = y1;
-    t.pending.push_back(add);
-    return mav::Result::Accepted;
+    return std::nullopt;
 }
 
-mav::Result stopTracking(GstMavlinkCamera *self)
+void rememberAbandoned(Track &t, guint requestId)
+{
+    t.abandoned.push_back(requestId);
+    if (t.abandoned.size() > 16)
+        t.abandoned.erase(t.abandoned.begin());
+}
+
+void sendAck(GstMavlinkCamera *self, const Sender &to, std::uint16_t command, mav::Result r);
+void postCommandMessage(
+    GstMavlinkCamera *self, const Sender &from, std::uint16_t command, mav::Result r);
+
+// Stops our own target only (never one an application started); a request in flight is
+// abandoned (its target is removed when colorhisttrack reports it) and acked FAILED.
+mav::Result stopTracking(GstMavlinkCamera *self, bool &wasTracking)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     guint id = 0;
+    std::optional<Request> dropped;
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
         Track &t = priv->track;
-        if (t.phase == Track::Phase::Tracking || t.phase == Track::Phase::Lost)
-            id = t.id;
-        for (PendingAdd &p : t.pending)
-            p.wanted = false;
+        wasTracking = t.phase != Track::Phase::Idle;
+        id = t.id;
+        if (t.request) {
+            rememberAbandoned(t, t.request->requestId);
+            dropped = std::move(t.request);
+            t.request.reset();
+        }
         t.phase = Track::Phase::Idle;
         t.mode = mav::kTrackingModeNone;
         t.id = 0;
+    }
+    if (dropped) {
+        postCommandMessage(self, dropped->sender, dropped->command.command, mav::Result::Failed);
+        sendAck(self, dropped->sender, dropped->command.command, mav::Result::Failed);
     }
     if (id)
         pushUpstream(self, gst_cht_command_event_new_remove(id));
     return mav::Result::Accepted;
 }
 
-// Handles one COMMAND_LONG; returns the ACK's result and whether CAMERA_INFORMATION follows.
-mav::Result handleCommand(
-    GstMavlinkCamera *self, const mav::CommandLong &c, bool &sendInfo, bool &sendStatusNow)
+// What a command asks to be sent after its ACK.
+struct Replies {
+    bool cameraInformation = false;
+    bool status = false;
+    bool videoStream = false;
+    bool protocolVersion = false;
+    std::optional<std::uint16_t> interval; // MESSAGE_INTERVAL of this message
+};
+
+std::int32_t intervalOf(GstMavlinkCameraPrivate *priv, std::uint16_t id)
+{
+    if (id == mav::kMsgHeartbeat)
+        return 1000000;
+    const double rate = statusRate(priv);
+    if (rate <= 0)
+        return -1;
+    return static_cast<std::int32_t>(
+        std::lround(mav::periodNanoseconds(rate, kMaxStatusRate, kMaxStatusPeriodNs) / 1000.0));
+}
+
+bool sendsMessage(GstMavlinkCameraPrivate *priv, float id)
+{
+    return id == static_cast<float>(mav::kMsgCameraInformation)
+        || id == static_cast<float>(mav::kMsgCameraTrackingImageStatus)
+        || id == static_cast<float>(mav::kMsgProtocolVersion)
+        || id == static_cast<float>(mav::kMsgMessageInterval)
+        || (id == static_cast<float>(mav::kMsgVideoStreamInformation)
+            && !priv->active.videoUri.empty());
+}
+
+// Handles one command; returns the ACK's result, or nullopt when the ACK comes later.
+std::optional<mav::Result> handleCommand(
+    GstMavlinkCamera *self, const mav::CommandLong &c, const Sender &sender, Replies &out)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     switch (c.command) {
     case mav::kCmdRequestMessage: {
         const float id = c.param[0];
-        if (id == static_cast<float>(mav::kMsgCameraInformation)) {
-            sendInfo = true;
-            return mav::Result::Accepted;
+        if (!sendsMessage(priv, id))
+            return mav::Result::Unsupported;
+        if (id == static_cast<float>(mav::kMsgCameraInformation))
+            out.cameraInformation = true;
+        else if (id == static_cast<float>(mav::kMsgCameraTrackingImageStatus))
+            out.status = true;
+        else if (id == static_cast<float>(mav::kMsgProtocolVersion))
+            out.protocolVersion = true;
+        else if (id == static_cast<float>(mav::kMsgVideoStreamInformation)) {
+            if (c.param[1] != 0.0f && c.param[1] != 1.0f)
+                return mav::Result::Denied; // stream 1 is the only one
+            out.videoStream = true;
+        } else { // MESSAGE_INTERVAL of param 2
+            const float of = c.param[1];
+            if (of != static_cast<float>(mav::kMsgHeartbeat)
+                && of != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
+                return mav::Result::Unsupported;
+            out.interval = static_cast<std::uint16_t>(of);
         }
-        if (id == static_cast<float>(mav::kMsgCameraTrackingImageStatus)) {
-            sendStatusNow = true;
-            return mav::Result::Accepted;
-        }
-        return mav::Result::Unsupported;
+        return mav::Result::Accepted;
     }
     case mav::kCmdRequestCameraInformation:
-        if (c.param[0] < 0.5f)
-            return mav::Result::Accepted; // "0: no action"
-        sendInfo = true;
+        if (c.param[0] != 0.0f && c.param[0] != 1.0f)
+            return mav::Result::Denied;
+        out.cameraInformation = c.param[0] == 1.0f; // "0: no action"
         return mav::Result::Accepted;
-    case 511: { // MAV_CMD_SET_MESSAGE_INTERVAL
+    case mav::kCmdRequestVideoStreamInformation:
+        if (priv->active.videoUri.empty())
+            return mav::Result::Unsupported;
+        if (c.param[0] != 0.0f && c.param[0] != 1.0f)
+            return mav::Result::Denied;
+        out.videoStream = true;
+        return mav::Result::Accepted;
+    case mav::kCmdRequestProtocolVersion:
+        if (c.param[0] != 1.0f)
+            return c.param[0] == 0.0f ? mav::Result::Accepted : mav::Result::Denied;
+        out.protocolVersion = true;
+        return mav::Result::Accepted;
+    case mav::kCmdGetMessageInterval: {
+        const float of = c.param[0];
+        if (of != static_cast<float>(mav::kMsgHeartbeat)
+            && of != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
+            return mav::Result::Unsupported;
+        out.interval = static_cast<std::uint16_t>(of);
+        return mav::Result::Accepted;
+    }
+    case mav::kCmdSetMessageInterval: {
         if (c.param[0] != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
             return mav::Result::Unsupported;
-        const float us = c.param[1];
-        if (!std::isfinite(us) || (us < 0 && us != -1.0f))
+        const std::optional<double> rate = mav::rateFromInterval(
+            c.param[1], kDefaultStatusRate, kMinRequestedRate, kMaxStatusRate);
+        if (!rate) {
+            GST_WARNING_OBJECT(self, "SET_MESSAGE_INTERVAL %g us denied: not -1, 0 or %g..%g us",
+                c.param[1], 1e6 / kMaxStatusRate, 1e6 / kMinRequestedRate);
             return mav::Result::Denied;
-        const double rate = us == -1.0f ? 0.0 : us == 0.0f ? kDefaultStatusRate : 1e6 / us;
-        if (rate > kMaxStatusRate)
-            return mav::Result::Denied;
+        }
         {
             std::lock_guard<std::mutex> lock(priv->settingsMutex);
-            priv->settings.statusRate = rate;
+            priv->settings.statusRate = *rate;
         }
+        // An interval asks for the stream even while idle; 0 is the default (while tracking).
+        priv->idleStatus = c.param[1] > 0;
         g_object_notify(G_OBJECT(self), "status-rate");
+        out.interval = mav::kMsgCameraTrackingImageStatus;
         return mav::Result::Accepted;
     }
     case mav::kCmdCameraTrackRectangle: {
         const float x0 = c.param[0], y0 = c.param[1], x1 = c.param[2], y1 = c.param[3];
+        if (!forThisCamera(priv, c.param[4])) {
+            GST_WARNING_OBJECT(self, "TRACK_RECTANGLE for camera %g denied: not ours", c.param[4]);
+            return mav::Result::Denied;
+        }
         if (!unitInterval(x0) || !unitInterval(y0) || !unitInterval(x1) || !unitInterval(y1)
             || x1 <= x0 || y1 <= y0) {
             GST_WARNING_OBJECT(
                 self, "TRACK_RECTANGLE %g,%g-%g,%g denied: not a box inside 0..1", x0, y0, x1, y1);
             return mav::Result::Denied;
         }
-        return startTracking(self, x0, y0, x1, y1, mav::kTrackingModeRectangle);
+        return startTracking(self, c, sender, x0, y0, x1, y1, mav::kTrackingModeRectangle);
     }
     case mav::kCmdCameraTrackPoint: {
         const float x = c.param[0], y = c.param[1], radius = c.param[2];
-        if (!unitInterval(x) || !unitInterval(y) || !(std::isfinite(radius) && radius >= 0)
-            || radius > 0.5f) {
+        if (!forThisCamera(priv, c.param[3])) {
+            GST_WARNING_OBJECT(self, "TRACK_POINT for camera %g denied: not ours", c.param[3]);
+            return mav::Result::Denied;
+        }
+        if (!unitInterval(x) || !unitInterval(y) || !unitInterval(radius)) {
             GST_WARNING_OBJECT(
                 self, "TRACK_POINT %g,%g radius %g denied: outside 0..1", x, y, radius);
             return mav::Result::Denied;
         }
-        double side;
-        {
-            std::lock_guard<std::mutex> lock(priv->settingsMutex);
-            side = priv->settings.pointSize;
-        }
-        if (radius > 0)
-            side = 2.0 * radius; // the radius is a fraction of the image width
-        double aspect;
+        int width, height;
         {
             std::lock_guard<std::mutex> lock(priv->trackMutex);
             if (priv->width <= 0)
                 return mav::Result::TemporarilyRejected;
-            aspect = static_cast<double>(priv->width) / priv->height;
+            width = priv->width;
+            height = priv->height;
         }
-        // A square in pixels: `side` of the width, the same pixels of the height.
-        const double w = std::min(side, 1.0), h = std::min(side * aspect, 1.0);
+        // "0 is one pixel, 1 is full image width": a square of 2 * radius * width pixels (at
+        // least one), centred on the point and kept inside the frame.
+        const double side = std::max(1.0, 2.0 * radius * width);
+        const double w = std::min(side / width, 1.0), h = std::min(side / height, 1.0);
         const double x0 = std::clamp(x - w / 2, 0.0, 1.0 - w);
         const double y0 = std::clamp(y - h / 2, 0.0, 1.0 - h);
-        return startTracking(self, x0, y0, x0 + w, y0 + h, mav::kTrackingModePoint);
+        return startTracking(self, c, sender, x0, y0, x0 + w, y0 + h, mav::kTrackingModePoint);
     }
-    case mav::kCmdCameraStopTracking:
-        return stopTracking(self);
+    case mav::kCmdCameraStopTracking: {
+        if (!forThisCamera(priv, c.param[0]))
+            return mav::Result::Denied;
+        bool wasTracking = false; // the I/O loop says the end with one IDLE status
+        return stopTracking(self, wasTracking);
+    }
     default:
         return mav::Result::Unsupported;
     }
 }
 
 void postCommandMessage(
-    GstMavlinkCamera *self, const mav::Frame &f, const mav::CommandLong &c, mav::Result r)
+    GstMavlinkCamera *self, const Sender &from, std::uint16_t command, mav::Result r)
 {
     gst_element_post_message(GST_ELEMENT(self),
         gst_message_new_element(GST_OBJECT(self),
-            gst_structure_new("mavlinkcamera-command", "command", G_TYPE_UINT, c.command, "result",
-                G_TYPE_STRING, resultName(r), "source-system", G_TYPE_UINT, f.systemId,
-                "source-component", G_TYPE_UINT, f.componentId, nullptr)));
+            gst_structure_new("mavlinkcamera-command", "command", G_TYPE_UINT, command, "result",
+                G_TYPE_STRING, resultName(r), "source-system", G_TYPE_UINT, from.systemId,
+                "source-component", G_TYPE_UINT, from.componentId, nullptr)));
 }
 
-// Handles one valid frame; returns false for our own frames looped back.
-bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f)
+void sendAck(GstMavlinkCamera *self, const Sender &to, std::uint16_t command, mav::Result r)
+{
+    mav::CommandAck ack;
+    ack.command = command;
+    ack.result = r;
+    ack.targetSystem = to.systemId;
+    ack.targetComponent = to.componentId;
+    reply(self, to, mav::kMsgCommandAck, mav::pack(ack));
+}
+
+void sendStatus(GstMavlinkCamera *self, const Sender *to = nullptr)
+{
+    bool idle = false;
+    const mav::CameraTrackingImageStatus s = currentStatus(self->priv, idle);
+    if (to)
+        reply(self, *to, mav::kMsgCameraTrackingImageStatus, mav::pack(s));
+    else
+        broadcast(self, mav::kMsgCameraTrackingImageStatus, mav::pack(s));
+}
+
+// The ACK of a track command whose answer came (or whose time ran out).
+void finishRequest(GstMavlinkCamera *self)
+{
+    GstMavlinkCameraPrivate *priv = self->priv;
+    std::optional<Request> done;
+    mav::Result r = mav::Result::Failed;
+    {
+        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        Track &t = priv->track;
+        if (!t.request)
+            return;
+        if (t.request->answer) {
+            r = *t.request->answer;
+        } else if (Clock::now() >= t.request->deadline) {
+            // No answer: no colorhisttrack upstream, or no frame came. The target, should it
+            // start later, is removed then.
+            r = t.request->framesSince > 0 ? mav::Result::Failed : mav::Result::TemporarilyRejected;
+            rememberAbandoned(t, t.request->requestId);
+            GST_WARNING_OBJECT(
+                self, "no answer from colorhisttrack to request %u", t.request->requestId);
+        } else {
+            return;
+        }
+        done = std::move(t.request);
+        t.request.reset();
+    }
+    GST_INFO_OBJECT(self, "command %u from %u/%u: %s", done->command.command, done->sender.systemId,
+        done->sender.componentId, resultName(r));
+    postCommandMessage(self, done->sender, done->command.command, r);
+    sendAck(self, done->sender, done->command.command, r);
+}
+
+// Whether a valid frame passes signing and the allowed senders.
+bool admitted(GstMavlinkCamera *self, const mav::Frame &f)
+{
+    GstMavlinkCameraPrivate *priv = self->priv;
+    if (priv->link.signer) {
+        const mav::Signer::Verdict v = priv->link.signer->check(f, signingNow());
+        if (v != mav::Signer::Verdict::Accepted) {
+            ++priv->counters.refused;
+            GST_LOG_OBJECT(self, "frame %u from %u/%u refused: %s", f.messageId, f.systemId,
+                f.componentId, mav::Signer::name(v));
+            return false;
+        }
+    }
+    const auto &allowed = priv->active.allowedSystems;
+    if (!allowed.empty()
+        && std::find(allowed.begin(), allowed.end(), f.systemId) == allowed.end()) {
+        ++priv->counters.refused;
+        GST_LOG_OBJECT(self, "frame from system %u refused: not in allowed-systems", f.systemId);
+        return false;
+    }
+    return true;
+}
+
+// Handles one valid frame; returns whether its sender is a ground station to serve (it spoke
+// to us or to everyone, and passed the checks).
+bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f, Sender sender)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     const guint ourSystem = priv->active.systemId, ourComponent = priv->active.componentId;
@@ -506,48 +855,99 @@ bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f)
         ++priv->counters.foreign;
         return false;
     }
+    if (!admitted(self, f))
+        return false;
     ++priv->counters.received;
     if (f.messageId == mav::kMsgHeartbeat)
         return true; // it tells us the sender is there: the caller learns its address
-    if (f.messageId != mav::kMsgCommandLong) {
+    if (f.messageId != mav::kMsgCommandLong && f.messageId != mav::kMsgCommandInt) {
         ++priv->counters.foreign;
-        return true;
+        return false;
     }
-    const mav::CommandLong c = mav::unpackCommandLong(f.payload);
+    const mav::CommandLong c = f.messageId == mav::kMsgCommandLong
+        ? mav::unpackCommandLong(f.payload)
+        : mav::toCommandLong(mav::unpackCommandInt(f.payload));
     if ((c.targetSystem != 0 && c.targetSystem != ourSystem)
         || (c.targetComponent != 0 && c.targetComponent != ourComponent)) {
         ++priv->counters.foreign; // for another component: not ours to answer
-        return true;
+        return false;
     }
-    bool sendInfo = false, sendStatusNow = false;
-    const mav::Result r = handleCommand(self, c, sendInfo, sendStatusNow);
-    GST_INFO_OBJECT(
-        self, "command %u from %u/%u: %s", c.command, f.systemId, f.componentId, resultName(r));
-    // The application hears of the command before the ground station hears the answer, so a
-    // sender that has its ack can rely on the bus message being there.
-    postCommandMessage(self, f, c, r);
-    mav::CommandAck ack;
-    ack.command = c.command;
-    ack.result = r;
-    ack.targetSystem = f.systemId;
-    ack.targetComponent = f.componentId;
-    sendMessage(self, mav::kMsgCommandAck, mav::pack(ack));
-    if (sendInfo)
-        sendCameraInformation(self);
-    if (sendStatusNow)
-        sendStatus(self);
+    sender.version = f.version;
+    sender.systemId = f.systemId;
+    sender.componentId = f.componentId;
+    Replies replies;
+    const std::optional<mav::Result> r = handleCommand(self, c, sender, replies);
+    if (r) {
+        GST_INFO_OBJECT(self, "command %u from %u/%u: %s", c.command, f.systemId, f.componentId,
+            resultName(*r));
+        // The application hears of the command before the ground station hears the answer, so
+        // a sender that has its ack can rely on the bus message being there.
+        postCommandMessage(self, sender, c.command, *r);
+        sendAck(self, sender, c.command, *r);
+    }
+    if (replies.cameraInformation)
+        reply(self, sender, mav::kMsgCameraInformation, mav::pack(cameraInformation(priv)));
+    if (replies.videoStream)
+        reply(
+            self, sender, mav::kMsgVideoStreamInformation, mav::pack(videoStreamInformation(priv)));
+    if (replies.protocolVersion) {
+        Sender v2 = sender;
+        v2.version = 2; // PROTOCOL_VERSION is a MAVLink 2 message
+        reply(self, v2, mav::kMsgProtocolVersion, mav::pack(mav::ProtocolVersion{}));
+    }
+    if (replies.interval)
+        reply(self, sender, mav::kMsgMessageInterval,
+            mav::pack(
+                mav::MessageInterval{intervalOf(priv, *replies.interval), *replies.interval}));
+    if (replies.status)
+        sendStatus(self, &sender);
     return true;
 }
 
-// Feeds what arrived to the parser and accounts for it; returns the number of valid frames
-// from others.
-int consume(GstMavlinkCamera *self, const std::uint8_t *data, std::size_t size, bool datagram)
+void learnPeer(GstMavlinkCamera *self, const sockaddr_storage &from, socklen_t length, int version)
+{
+    Link &link = self->priv->link;
+    const Clock::time_point now = Clock::now();
+    for (Peer &p : link.peers)
+        if (sameAddress(p.address, p.length, from, length)) {
+            p.lastHeard = now;
+            p.version = version;
+            return;
+        }
+    if (link.peers.size() >= kMaxPeers) {
+        auto oldest = std::min_element(link.peers.begin(), link.peers.end(),
+            [](const Peer &a, const Peer &b) { return a.lastHeard < b.lastHeard; });
+        GST_INFO_OBJECT(self, "no longer serving %s", addressString(oldest->address).c_str());
+        link.peers.erase(oldest);
+    }
+    GST_INFO_OBJECT(self, "serving %s", addressString(from).c_str());
+    link.peers.push_back(Peer{from, length, now, version});
+}
+
+void forgetSilentPeers(GstMavlinkCamera *self)
+{
+    Link &link = self->priv->link;
+    const Clock::time_point now = Clock::now();
+    for (auto it = link.peers.begin(); it != link.peers.end();) {
+        if (now - it->lastHeard > kPeerTimeout) {
+            GST_INFO_OBJECT(
+                self, "%s went silent: no longer serving it", addressString(it->address).c_str());
+            it = link.peers.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+// Feeds what arrived to the parser and handles its frames (from `from`, or the serial line).
+void consume(GstMavlinkCamera *self, const std::uint8_t *data, std::size_t size,
+    const sockaddr_storage *from, socklen_t fromLength)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     const mav::ParserStats before = priv->link.parser.stats();
     std::vector<mav::Frame> frames;
     auto collect = [&](const mav::Frame &f) { frames.push_back(f); };
-    if (datagram)
+    if (from)
         priv->link.parser.feedDatagram(data, size, collect);
     else
         priv->link.parser.feed(data, size, collect);
@@ -555,10 +955,19 @@ int consume(GstMavlinkCamera *self, const std::uint8_t *data, std::size_t size, 
     priv->counters.bad += (after.badFrames - before.badFrames)
         + (after.garbageBytes != before.garbageBytes ? 1 : 0);
     priv->counters.foreign += after.unknownFrames - before.unknownFrames;
-    int fromOthers = 0;
-    for (const mav::Frame &f : frames)
-        fromOthers += handleFrame(self, f);
-    return fromOthers;
+    Sender sender;
+    if (from) {
+        sender.address = *from;
+        sender.length = fromLength;
+    }
+    for (const mav::Frame &f : frames) {
+        if (!handleFrame(self, f, sender))
+            continue;
+        if (from)
+            learnPeer(self, *from, fromLength, f.version);
+        else
+            priv->link.lineVersion = f.version;
+    }
 }
 
 // --- the link ---
@@ -582,10 +991,30 @@ bool resolve(const std::string &host, guint port, sockaddr_storage &out, socklen
     return true;
 }
 
+// Opens the serial device; a descriptor that is not a terminal (/dev/null, a plain file) is
+// refused: it reads end-of-file forever and would spin the I/O thread.
+int openLine(const std::string &device, guint baudRate, std::string &why)
+{
+    const char *call = nullptr;
+    const int fd = chtserial::openSerial(device, O_RDWR, baudRate, &call);
+    if (fd < 0) {
+        why = std::string(call) + ": " + g_strerror(errno);
+        return -1;
+    }
+    if (!isatty(fd)) {
+        why = "isatty(): not a terminal (a serial adapter or a pseudo-terminal is needed)";
+        ::close(fd);
+        return -1;
+    }
+    return fd;
+}
+
 // Opens the link of `s` into `link`; on failure returns false with `what` and `why` set.
 bool openLink(const Settings &s, Link &link, guint &boundPort, std::string &what, std::string &why)
 {
     link = Link{};
+    if (s.signingKey)
+        link.signer.emplace(*s.signingKey);
     if (s.transport == GST_MAVLINK_CAMERA_TRANSPORT_SERIAL) {
         link.udp = false;
         if (s.device.empty()) {
@@ -593,11 +1022,9 @@ bool openLink(const Settings &s, Link &link, guint &boundPort, std::string &what
             why = "set the device property to a tty or pseudo-terminal";
             return false;
         }
-        const char *call = nullptr;
-        link.fd = chtserial::openSerial(s.device, O_RDWR, s.baudRate, &call);
+        link.fd = openLine(s.device, s.baudRate, why);
         if (link.fd < 0) {
             what = "Could not open serial device \"" + s.device + "\".";
-            why = std::string(call) + ": " + g_strerror(errno);
             return false;
         }
         return true;
@@ -639,29 +1066,41 @@ bool openLink(const Settings &s, Link &link, guint &boundPort, std::string &what
     return true;
 }
 
+bool addressAllowed(GstMavlinkCameraPrivate *priv, const sockaddr_storage &from)
+{
+    const mav::AddressFilter &filter = priv->active.allowedAddress;
+    if (filter.mask == 0)
+        return true;
+    if (from.ss_family != AF_INET)
+        return false;
+    const auto *in = reinterpret_cast<const sockaddr_in *>(&from);
+    return filter.matches(ntohl(in->sin_addr.s_addr));
+}
+
 void readLink(GstMavlinkCamera *self, bool hangUp)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     Link &link = priv->link;
-    std::uint8_t buf[2048];
-    for (;;) {
+    std::uint8_t *buf = link.buffer.data();
+    const std::size_t size = link.buffer.size();
+    // Bounded, so that a flood cannot keep the thread from its heartbeats and statuses.
+    for (int i = 0; i < 256; ++i) {
         if (link.udp) {
             sockaddr_storage from{};
             socklen_t fromLength = sizeof from;
             const ssize_t n = ::recvfrom(
-                link.fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr *>(&from), &fromLength);
+                link.fd, buf, size, 0, reinterpret_cast<sockaddr *>(&from), &fromLength);
             if (n < 0)
                 return; // EAGAIN, or an ICMP error of an earlier send: nothing to read
-            if (consume(self, buf, static_cast<std::size_t>(n), true) > 0
-                && !(link.peer && sameAddress(*link.peer, link.peerLength, from, fromLength))) {
-                GST_INFO_OBJECT(self, "serving %s", addressString(from).c_str());
-                link.peer = from;
-                link.peerLength = fromLength;
+            if (!addressAllowed(priv, from)) {
+                ++priv->counters.refused;
+                continue;
             }
+            consume(self, buf, static_cast<std::size_t>(n), &from, fromLength);
         } else {
-            const ssize_t n = ::read(link.fd, buf, sizeof buf);
+            const ssize_t n = ::read(link.fd, buf, size);
             if (n > 0) {
-                consume(self, buf, static_cast<std::size_t>(n), false);
+                consume(self, buf, static_cast<std::size_t>(n), nullptr, 0);
                 continue;
             }
             // A terminal reads 0 with nothing waiting; only a hang-up or an error means it went.
@@ -689,10 +1128,13 @@ void reopenSerial(GstMavlinkCamera *self)
     GstMavlinkCameraPrivate *priv = self->priv;
     Link &link = priv->link;
     link.lastReopen = Clock::now();
-    const char *call = nullptr;
-    const int fd = chtserial::openSerial(priv->active.device, O_RDWR, priv->active.baudRate, &call);
-    if (fd < 0)
+    std::string why;
+    const int fd = openLine(priv->active.device, priv->active.baudRate, why);
+    if (fd < 0) {
+        GST_LOG_OBJECT(
+            self, "serial device \"%s\" not back: %s", priv->active.device.c_str(), why.c_str());
         return;
+    }
     link.fd = fd;
     link.vanished = false;
     GST_INFO_OBJECT(self, "serial device \"%s\" is back", priv->active.device.c_str());
@@ -700,44 +1142,60 @@ void reopenSerial(GstMavlinkCamera *self)
         ("serial device \"%s\" is back", priv->active.device.c_str()), (nullptr));
 }
 
+bool tracking(GstMavlinkCameraPrivate *priv)
+{
+    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    return priv->track.phase != Track::Phase::Idle;
+}
+
 void ioLoop(GstMavlinkCamera *self)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     Link &link = priv->link;
-    Clock::time_point nextHeartbeat = Clock::now(), nextStatus = Clock::now();
+    Clock::time_point nextHeartbeat = Clock::now(), lastStatus = Clock::now();
+    bool wasTracking = false;
     while (!priv->quit.load()) {
-        double rate;
-        {
-            std::lock_guard<std::mutex> lock(priv->settingsMutex);
-            rate = priv->settings.statusRate;
-        }
+        const double rate = statusRate(priv);
+        // Bounded for any rate, so that it fits the clock and never makes a busy loop.
+        const auto period = std::chrono::nanoseconds(
+            mav::periodNanoseconds(rate, kMaxStatusRate, kMaxStatusPeriodNs));
         const Clock::time_point now = Clock::now();
+        finishRequest(self);
         if (now >= nextHeartbeat) {
-            sendMessage(self, mav::kMsgHeartbeat, mav::pack(mav::Heartbeat{}));
+            broadcast(self, mav::kMsgHeartbeat, mav::pack(mav::Heartbeat{}));
             nextHeartbeat += kHeartbeatInterval;
             if (nextHeartbeat < now)
                 nextHeartbeat = now + kHeartbeatInterval;
+            forgetSilentPeers(self);
         }
-        if (rate > 0 && now >= nextStatus) {
+        // "Sent while in active tracking": idle only when a ground station set an interval;
+        // the end of tracking is said with one IDLE status.
+        const bool active = tracking(priv);
+        const bool streaming = rate > 0 && (active || priv->idleStatus.load());
+        Clock::time_point nextStatus = lastStatus + period;
+        if ((streaming && now >= nextStatus) || (wasTracking && !active)) {
             sendStatus(self);
-            // Keep the average rate: the next one is due a period after this one was.
-            nextStatus += std::chrono::duration_cast<Clock::duration>(
-                std::chrono::duration<double>(1.0 / rate));
-            if (nextStatus < now)
-                nextStatus = now;
-        } else if (rate <= 0) {
-            nextStatus = now + std::chrono::milliseconds(100);
+            // Keep the average rate: the next one is due a period after this one was due.
+            lastStatus = (streaming && now - nextStatus < period) ? nextStatus : now;
+            nextStatus = lastStatus + period;
         }
+        wasTracking = active;
         if (link.fd < 0 && link.vanished && now - link.lastReopen >= kReopenInterval)
             reopenSerial(self);
 
-        Clock::time_point wake = std::min(nextHeartbeat, nextStatus);
+        // Wake for the next heartbeat, status, reopen, or request deadline; at least every
+        // 100 ms (which also catches a new status-rate or a SET_MESSAGE_INTERVAL).
+        Clock::time_point wake
+            = std::min(nextHeartbeat, Clock::now() + std::chrono::milliseconds(100));
+        if (streaming)
+            wake = std::min(wake, nextStatus);
         if (link.fd < 0 && link.vanished)
             wake = std::min(wake, link.lastReopen + kReopenInterval);
         const auto ms
             = std::chrono::duration_cast<std::chrono::milliseconds>(wake - Clock::now()).count();
         pollfd fds[2] = {{priv->wakeFd, POLLIN, 0}, {link.fd, POLLIN, 0}};
-        const int n = ::poll(fds, link.fd >= 0 ? 2 : 1, static_cast<int>(std::max<long>(ms, 0)));
+        const int n
+            = ::poll(fds, link.fd >= 0 ? 2 : 1, static_cast<int>(std::clamp<long>(ms, 0, 100)));
         if (n <= 0)
             continue;
         if (fds[0].revents & POLLIN) {
@@ -747,6 +1205,12 @@ void ioLoop(GstMavlinkCamera *self)
         if (link.fd >= 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR)))
             readLink(self, fds[1].revents & (POLLHUP | POLLERR));
     }
+}
+
+void wakeIo(GstMavlinkCameraPrivate *priv)
+{
+    if (priv->wakeFd >= 0)
+        eventfd_write(priv->wakeFd, 1);
 }
 
 } // namespace
@@ -763,6 +1227,15 @@ static void gst_mavlink_camera_finalize(GObject *object)
     G_OBJECT_CLASS(gst_mavlink_camera_parent_class)->finalize(object);
 }
 
+static GstStateChangeReturn gst_mavlink_camera_change_state(
+    GstElement *element, GstStateChange transition)
+{
+    if (transition == GST_STATE_CHANGE_NULL_TO_READY
+        || transition == GST_STATE_CHANGE_READY_TO_PAUSED)
+        postEarlyWarnings(GST_MAVLINK_CAMERA(element));
+    return GST_ELEMENT_CLASS(gst_mavlink_camera_parent_class)->change_state(element, transition);
+}
+
 static gboolean gst_mavlink_camera_start(GstBaseTransform *trans)
 {
     auto *self = GST_MAVLINK_CAMERA(trans);
@@ -774,8 +1247,8 @@ static gboolean gst_mavlink_camera_start(GstBaseTransform *trans)
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
         priv->track = Track{};
-        priv->maxIdSeen = 0;
     }
+    priv->idleStatus = false;
     std::string what, why;
     guint port = 0;
     if (!openLink(priv->active, priv->link, port, what, why)) {
@@ -795,12 +1268,14 @@ static gboolean gst_mavlink_camera_start(GstBaseTransform *trans)
     priv->started = Clock::now();
     priv->quit = false;
     if (priv->link.udp)
-        GST_INFO_OBJECT(self, "MAVLink camera %u/%u on UDP port %u%s%s", priv->active.systemId,
+        GST_INFO_OBJECT(self, "MAVLink camera %u/%u on UDP port %u%s%s%s", priv->active.systemId,
             priv->active.componentId, port, priv->link.remote ? ", sending to " : "",
-            priv->link.remote ? addressString(*priv->link.remote).c_str() : "");
+            priv->link.remote ? addressString(*priv->link.remote).c_str() : "",
+            priv->link.signer ? ", signed" : "");
     else
-        GST_INFO_OBJECT(self, "MAVLink camera %u/%u on %s at %u baud", priv->active.systemId,
-            priv->active.componentId, priv->active.device.c_str(), priv->active.baudRate);
+        GST_INFO_OBJECT(self, "MAVLink camera %u/%u on %s at %u baud%s", priv->active.systemId,
+            priv->active.componentId, priv->active.device.c_str(), priv->active.baudRate,
+            priv->link.signer ? ", signed" : "");
     priv->io = std::thread(ioLoop, self);
     return TRUE;
 }
@@ -810,8 +1285,7 @@ static gboolean gst_mavlink_camera_stop(GstBaseTransform *trans)
     auto *self = GST_MAVLINK_CAMERA(trans);
     GstMavlinkCameraPrivate *priv = self->priv;
     priv->quit = true;
-    if (priv->wakeFd >= 0)
-        eventfd_write(priv->wakeFd, 1);
+    wakeIo(priv);
     if (priv->io.joinable())
         priv->io.join();
     if (priv->link.fd >= 0)
@@ -835,85 +1309,96 @@ static gboolean gst_mavlink_camera_set_caps(GstBaseTransform *trans, GstCaps *in
     std::lock_guard<std::mutex> lock(self->priv->trackMutex);
     self->priv->width = GST_VIDEO_INFO_WIDTH(&info);
     self->priv->height = GST_VIDEO_INFO_HEIGHT(&info);
+    self->priv->framerate = GST_VIDEO_INFO_FPS_D(&info) > 0
+        ? static_cast<double>(GST_VIDEO_INFO_FPS_N(&info)) / GST_VIDEO_INFO_FPS_D(&info)
+        : 0.0;
     return TRUE;
+}
+
+// colorhisttrack's answer to one of our adds (chtcommand.h): only a target it says it started
+// for our request id is ours. The old target goes only once the new one runs, so a failed
+// command leaves it tracked.
+static void handleResult(GstMavlinkCamera *self, const GstChtCommandResult &r)
+{
+    GstMavlinkCameraPrivate *priv = self->priv;
+    guint remove = 0;
+    {
+        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        Track &t = priv->track;
+        if (!t.request || t.request->requestId != r.request_id) {
+            const auto it = std::find(t.abandoned.begin(), t.abandoned.end(), r.request_id);
+            if (it != t.abandoned.end()) {
+                t.abandoned.erase(it);
+                remove = r.id; // answered without it already: not wanted any more
+            }
+        } else if (r.outcome == GST_CHT_COMMAND_STARTED) {
+            const Request &q = *t.request;
+            remove = t.phase != Track::Phase::Idle ? t.id : 0;
+            t.phase = Track::Phase::Tracking;
+            t.id = r.id;
+            t.mode = q.mode;
+            t.x0 = q.x0;
+            t.y0 = q.y0;
+            t.x1 = q.x1;
+            t.y1 = q.y1;
+            t.request->answer = mav::Result::Accepted;
+            GST_INFO_OBJECT(self, "tracking colorhisttrack target %u", t.id);
+        } else {
+            GST_WARNING_OBJECT(self, "colorhisttrack did not start the target: %s",
+                r.message ? r.message : "(no reason)");
+            t.request->answer
+                = r.outcome == GST_CHT_COMMAND_REFUSED ? mav::Result::Denied : mav::Result::Failed;
+        }
+    }
+    wakeIo(priv);
+    if (remove)
+        pushUpstream(self, gst_cht_command_event_new_remove(remove));
+}
+
+static gboolean gst_mavlink_camera_sink_event(GstBaseTransform *trans, GstEvent *event)
+{
+    auto *self = GST_MAVLINK_CAMERA(trans);
+    GstChtCommandResult r;
+    if (GST_EVENT_TYPE(event) == GST_EVENT_CUSTOM_DOWNSTREAM
+        && gst_cht_command_result_event_parse(event, &r))
+        handleResult(self, r);
+    return GST_BASE_TRANSFORM_CLASS(gst_mavlink_camera_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_mavlink_camera_transform_ip(GstBaseTransform *trans, GstBuffer *buf)
 {
     auto *self = GST_MAVLINK_CAMERA(trans);
     GstMavlinkCameraPrivate *priv = self->priv;
-    struct Seen {
-        guint id;
-        guint x, y, w, h;
-        bool claimed;
-    };
-    std::vector<Seen> seen;
+    std::unique_lock<std::mutex> lock(priv->trackMutex);
+    Track &t = priv->track;
+    if (t.request)
+        ++t.request->framesSince;
+    if (priv->width <= 0 || priv->height <= 0 || t.phase == Track::Phase::Idle)
+        return GST_FLOW_OK;
+    const double fw = priv->width, fh = priv->height;
+    const GstVideoRegionOfInterestMeta *ours = nullptr;
     gpointer state = nullptr;
     while (GstMeta *meta = gst_buffer_iterate_meta_filtered(
                buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
         auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
-        if (roi->id <= 0 || !gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack"))
-            continue; // only colorhisttrack's targets
-        seen.push_back(Seen{static_cast<guint>(roi->id), roi->x, roi->y, roi->w, roi->h, false});
-    }
-    std::vector<guint> orphans;
-    std::unique_lock<std::mutex> lock(priv->trackMutex);
-    if (priv->width <= 0 || priv->height <= 0)
-        return GST_FLOW_OK;
-    const double fw = priv->width, fh = priv->height;
-    Track &t = priv->track;
-    // Match the targets that appear to the adds we pushed: by id order and by their box.
-    for (auto it = t.pending.begin(); it != t.pending.end();) {
-        Seen *match = nullptr;
-        for (Seen &s : seen)
-            if (!s.claimed && s.id > it->afterId && std::labs(long(s.x) - it->x) <= 1
-                && std::labs(long(s.y) - it->y) <= 1 && std::labs(long(s.w) - it->width) <= 1
-                && std::labs(long(s.h) - it->height) <= 1 && (!match || s.id < match->id))
-                match = &s;
-        // A box colorhisttrack changed on the way (clipped): after a few frames, the first
-        // new id will do.
-        if (!match && ++it->framesWaited > 3)
-            for (Seen &s : seen)
-                if (!s.claimed && s.id > it->afterId && s.id != t.id
-                    && (!match || s.id < match->id))
-                    match = &s;
-        if (!match) {
-            ++it;
-            continue;
-        }
-        match->claimed = true;
-        if (it->wanted && t.phase == Track::Phase::Requested) {
-            t.id = match->id;
-            t.phase = Track::Phase::Tracking;
-            GST_INFO_OBJECT(self, "tracking colorhisttrack target %u", t.id);
-        } else {
-            orphans.push_back(match->id);
-        }
-        it = t.pending.erase(it);
-    }
-    if (t.phase == Track::Phase::Tracking || t.phase == Track::Phase::Lost) {
-        const auto it
-            = std::find_if(seen.begin(), seen.end(), [&](const Seen &s) { return s.id == t.id; });
-        if (it != seen.end()) {
-            if (t.phase == Track::Phase::Lost)
-                GST_INFO_OBJECT(self, "target %u tracked again", t.id);
-            t.phase = Track::Phase::Tracking;
-            t.x0 = it->x / fw;
-            t.y0 = it->y / fh;
-            t.x1 = std::min(1.0, (it->x + it->w) / fw);
-            t.y1 = std::min(1.0, (it->y + it->h) / fh);
-        } else if (t.phase == Track::Phase::Tracking) {
-            GST_INFO_OBJECT(self, "target %u lost: coasting", t.id);
-            t.phase = Track::Phase::Lost;
+        if (roi->id == static_cast<gint>(t.id)
+            && gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
+            ours = roi;
+            break;
         }
     }
-    for (const Seen &s : seen)
-        priv->maxIdSeen = std::max(priv->maxIdSeen, s.id);
-    lock.unlock();
-    // Targets stopped before they first showed up go now (an upstream event may be pushed from
-    // the streaming thread; no lock of ours is held).
-    for (guint id : orphans)
-        pushUpstream(self, gst_cht_command_event_new_remove(id));
+    if (ours) {
+        if (t.phase == Track::Phase::Lost)
+            GST_INFO_OBJECT(self, "target %u tracked again", t.id);
+        t.phase = Track::Phase::Tracking;
+        t.x0 = ours->x / fw;
+        t.y0 = ours->y / fh;
+        t.x1 = std::min(1.0, (ours->x + ours->w) / fw);
+        t.y1 = std::min(1.0, (ours->y + ours->h) / fh);
+    } else if (t.phase == Track::Phase::Tracking) {
+        GST_INFO_OBJECT(self, "target %u lost: coasting", t.id);
+        t.phase = Track::Phase::Lost;
+    }
     return GST_FLOW_OK;
 }
 
@@ -922,11 +1407,31 @@ static void gst_mavlink_camera_set_property(
 {
     auto *self = GST_MAVLINK_CAMERA(object);
     if (prop_id == PROP_BAUD_RATE && !chtserial::isStandardRate(g_value_get_uint(value))) {
-        g_warning("mavlinkcamera: baud-rate %u refused: not a standard rate (use %s)",
-            g_value_get_uint(value), chtserial::standardRates());
-        GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
-            ("Ignoring baud-rate %u: not a standard rate.", g_value_get_uint(value)),
-            ("use %s", chtserial::standardRates()));
+        refuseValue(self,
+            "baud-rate " + std::to_string(g_value_get_uint(value))
+                + " refused: not a standard rate",
+            std::string("use ") + chtserial::standardRates());
+        return;
+    }
+    // Values parsed before they are taken: a bad one is refused alone, the old one stays.
+    std::optional<mav::SigningKey> key;
+    std::optional<std::vector<std::uint8_t>> systems;
+    std::optional<mav::AddressFilter> address;
+    const char *text = G_VALUE_HOLDS_STRING(value) ? g_value_get_string(value) : nullptr;
+    const std::string textValue = text ? text : "";
+    std::string problem;
+    if (prop_id == PROP_SIGNING_KEY && !textValue.empty()
+        && !(key = mav::parseSigningKey(textValue))) {
+        refuseValue(self, "signing-key refused", "it must be 64 hex digits (a 32-byte key)");
+        return;
+    }
+    if (prop_id == PROP_ALLOWED_SYSTEMS && !(systems = mav::parseSystemList(textValue, &problem))) {
+        refuseValue(self, "allowed-systems \"" + textValue + "\" refused", problem);
+        return;
+    }
+    if (prop_id == PROP_ALLOWED_ADDRESS
+        && !(address = mav::parseAddressFilter(textValue, &problem))) {
+        refuseValue(self, "allowed-address \"" + textValue + "\" refused", problem);
         return;
     }
     std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
@@ -969,6 +1474,20 @@ static void gst_mavlink_camera_set_property(
     case PROP_POINT_SIZE:
         s.pointSize = g_value_get_double(value);
         break;
+    case PROP_SIGNING_KEY:
+        s.signingKey = key;
+        break;
+    case PROP_ALLOWED_SYSTEMS:
+        s.allowedSystemsText = textValue;
+        s.allowedSystems = *systems;
+        break;
+    case PROP_ALLOWED_ADDRESS:
+        s.allowedAddressText = textValue;
+        s.allowedAddress = *address;
+        break;
+    case PROP_VIDEO_URI:
+        s.videoUri = str();
+        break;
     default:
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         break;
@@ -995,6 +1514,9 @@ static void gst_mavlink_camera_get_property(
         return;
     case PROP_FOREIGN_PACKETS:
         g_value_set_uint64(value, priv->counters.foreign.load());
+        return;
+    case PROP_REFUSED_PACKETS:
+        g_value_set_uint64(value, priv->counters.refused.load());
         return;
     default:
         break;
@@ -1035,6 +1557,15 @@ static void gst_mavlink_camera_get_property(
     case PROP_POINT_SIZE:
         g_value_set_double(value, s.pointSize);
         break;
+    case PROP_ALLOWED_SYSTEMS:
+        g_value_set_string(value, s.allowedSystemsText.c_str());
+        break;
+    case PROP_ALLOWED_ADDRESS:
+        g_value_set_string(value, s.allowedAddressText.c_str());
+        break;
+    case PROP_VIDEO_URI:
+        g_value_set_string(value, s.videoUri.c_str());
+        break;
     default:
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         break;
@@ -1057,6 +1588,8 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
     trans_class->stop = GST_DEBUG_FUNCPTR(gst_mavlink_camera_stop);
     trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_mavlink_camera_set_caps);
     trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_mavlink_camera_transform_ip);
+    trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_mavlink_camera_sink_event);
+    element_class->change_state = GST_DEBUG_FUNCPTR(gst_mavlink_camera_change_state);
     trans_class->transform_ip_on_passthrough = TRUE;
 
     GstCaps *caps = gst_caps_from_string("video/x-raw(ANY)");
@@ -1080,7 +1613,10 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
         g_param_spec_enum("transport", "Transport", "UDP datagrams or a serial line",
             gst_mavlink_camera_transport_get_type(), kDefaultTransport, rwReady));
     g_object_class_install_property(gobject_class, PROP_BIND_ADDRESS,
-        g_param_spec_string("bind-address", "Bind address", "Local IPv4 address to listen on (udp)",
+        g_param_spec_string("bind-address", "Bind address",
+            "Local IPv4 address to listen on (udp); the default 0.0.0.0 is every interface, as "
+            "ground stations expect: anyone who reaches the port can command the camera unless "
+            "signing-key or allowed-address / allowed-systems are set",
             kDefaultBindAddress, rwReady));
     g_object_class_install_property(gobject_class, PROP_BIND_PORT,
         g_param_spec_uint("bind-port", "Bind port",
@@ -1088,8 +1624,9 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
             kDefaultBindPort, rwReady));
     g_object_class_install_property(gobject_class, PROP_REMOTE_HOST,
         g_param_spec_string("remote-host", "Remote host",
-            "Host to send to (udp), e.g. a ground station; empty = only the last sender", "",
-            rwReady));
+            "Host to send to (udp), e.g. a ground station, besides every ground station heard "
+            "from in the last 10 s (at most 8); empty = only those",
+            "", rwReady));
     g_object_class_install_property(gobject_class, PROP_REMOTE_PORT,
         g_param_spec_uint("remote-port", "Remote port", "UDP port of remote-host", 1, 65535,
             kDefaultRemotePort, rwReady));
@@ -1106,17 +1643,41 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
             rwReady));
     g_object_class_install_property(gobject_class, PROP_COMPONENT_ID,
         g_param_spec_uint("component-id", "Component id",
-            "MAVLink component id (100 = MAV_COMP_ID_CAMERA)", 1, 255, kDefaultComponentId,
-            rwReady));
+            "MAVLink component id (100 = MAV_COMP_ID_CAMERA); 1-6 name autopilot cameras and "
+            "are not allowed",
+            kMinComponentId, 255, kDefaultComponentId, rwReady));
     g_object_class_install_property(gobject_class, PROP_STATUS_RATE,
         g_param_spec_double("status-rate", "Status rate",
-            "CAMERA_TRACKING_IMAGE_STATUS messages per second; 0 = off", 0.0, kMaxStatusRate,
-            kDefaultStatusRate, rw));
+            "CAMERA_TRACKING_IMAGE_STATUS messages per second while tracking (while idle only "
+            "after a ground station's SET_MESSAGE_INTERVAL); 0 = off",
+            0.0, kMaxStatusRate, kDefaultStatusRate, rw));
     g_object_class_install_property(gobject_class, PROP_POINT_SIZE,
         g_param_spec_double("point-size", "Point box size",
-            "Side of the square box TRACK_POINT starts without a radius, as a fraction of "
-            "the frame width",
+            "Unused since 0.2: TRACK_POINT's radius sets the box (0 = one pixel, as the "
+            "protocol has it); kept so that pipelines setting it still parse",
             0.01, 1.0, kDefaultPointSize, rw));
+    g_object_class_install_property(gobject_class, PROP_SIGNING_KEY,
+        g_param_spec_string("signing-key", "Signing key",
+            "MAVLink 2 signing secret, 64 hex digits (32 bytes; write-only); when set, every "
+            "frame sent is signed and only frames signed with it and a fresh timestamp are "
+            "obeyed; empty = no signing",
+            "",
+            static_cast<GParamFlags>(
+                G_PARAM_WRITABLE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY)));
+    g_object_class_install_property(gobject_class, PROP_ALLOWED_SYSTEMS,
+        g_param_spec_string("allowed-systems", "Allowed systems",
+            "System ids whose frames are obeyed, e.g. \"255\" or \"240-255,190\"; empty = any", "",
+            rwReady));
+    g_object_class_install_property(gobject_class, PROP_ALLOWED_ADDRESS,
+        g_param_spec_string("allowed-address", "Allowed address",
+            "IPv4 address or network (a.b.c.d[/bits]) datagrams are taken from (udp); empty = "
+            "any",
+            "", rwReady));
+    g_object_class_install_property(gobject_class, PROP_VIDEO_URI,
+        g_param_spec_string("video-uri", "Video URI",
+            "URI of the video stream served beside this camera (e.g. "
+            "rtsp://drone:8554/cam), advertised with VIDEO_STREAM_INFORMATION; empty = none",
+            "", rwReady));
     g_object_class_install_property(gobject_class, PROP_BOUND_PORT,
         g_param_spec_uint("bound-port", "Bound port",
             "The UDP port listened on while running; 0 = not running", 0, 65535, 0, ro));
@@ -1134,6 +1695,11 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
         g_param_spec_uint64("foreign-packets", "Foreign packets",
             "Valid packets ignored: for another component, or of messages not used here", 0,
             G_MAXUINT64, 0, ro));
+    g_object_class_install_property(gobject_class, PROP_REFUSED_PACKETS,
+        g_param_spec_uint64("refused-packets", "Refused packets",
+            "Packets refused by signing-key (unsigned, bad signature, replayed or stale "
+            "timestamp), allowed-systems or allowed-address",
+            0, G_MAXUINT64, 0, ro));
 
     gst_type_mark_as_plugin_api(
         gst_mavlink_camera_transport_get_type(), static_cast<GstPluginAPIFlags>(0));
