@@ -615,6 +615,7 @@ std::vector<std::uint8_t> pack(const VideoStreamInformation &m)
         .u8(20, m.type)
         .text(21, 32, m.name)
         .text(53, 160, m.uri)
+        .u8(213, m.encoding)
         .u8(214, m.cameraDeviceId)
         .take();
 }
@@ -634,6 +635,7 @@ VideoStreamInformation unpackVideoStreamInformation(const std::vector<std::uint8
     m.type = readU8(p, 20);
     m.name = readText(p, 21, 32);
     m.uri = readText(p, 53, 160);
+    m.encoding = readU8(p, 213);
     m.cameraDeviceId = readU8(p, 214);
     return m;
 }

@@ -258,6 +258,7 @@ struct VideoStreamInformation {
     std::uint8_t streamId = 1, count = 1, type = kVideoStreamTypeRtsp;
     std::string name; // at most 32 bytes
     std::string uri; // at most 160 bytes
+    std::uint8_t encoding = 0; // VIDEO_STREAM_ENCODING; 0 = unknown
     std::uint8_t cameraDeviceId = 0;
 };
 std::vector<std::uint8_t> pack(const VideoStreamInformation &m);

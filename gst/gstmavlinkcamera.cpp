@@ -1288,6 +1288,12 @@ static gboolean gst_mavlink_camera_stop(GstBaseTransform *trans)
     wakeIo(priv);
     if (priv->io.joinable())
         priv->io.join();
+    GST_INFO_OBJECT(self,
+        "stopped: %" G_GUINT64_FORMAT " packets received, %" G_GUINT64_FORMAT
+        " sent, %" G_GUINT64_FORMAT " bad, %" G_GUINT64_FORMAT " foreign, %" G_GUINT64_FORMAT
+        " refused",
+        priv->counters.received.load(), priv->counters.sent.load(), priv->counters.bad.load(),
+        priv->counters.foreign.load(), priv->counters.refused.load());
     if (priv->link.fd >= 0)
         ::close(priv->link.fd);
     priv->link = Link{};

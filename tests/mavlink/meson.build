@@ -9,6 +9,8 @@ mavlink_fuzz_replay = executable('mavlink-fuzz-replay', 'fuzz_parse.cpp', 'fuzz_
 test('mavlink-fuzz-replay', mavlink_fuzz_replay, args : ['100000'], suite : 'mavlink',
   timeout : 300)
 
+mavlink_layouts = executable('mavlink-layouts', 'layouts.cpp', dependencies : [chtmavlink_dep])
+
 # End to end against node-mavlink over loopback UDP (installs the npm package into the build
 # tree; skips only when the registry cannot be reached).
 node = find_program('node', required : false)
@@ -18,5 +20,6 @@ if node.found() and chtgen.found()
   e2e_env.set('GST_DEBUG', '*:2')
   test('mavlink-node-e2e', find_program('run-node-e2e.sh'),
     args : [meson.project_source_root(), meson.project_build_root()],
-    env : e2e_env, depends : [gstcolorhisttrack, chtgen], suite : 'mavlink', timeout : 300)
+    env : e2e_env, depends : [gstcolorhisttrack, chtgen, mavlink_layouts], suite : 'mavlink',
+    timeout : 300)
 endif

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: LGPL-2.1-or-later
-# Installs node-mavlink into the build tree (once), runs the end-to-end test with it, then
+# Installs node-mavlink into the build tree (once), checks chtmavlink's message layouts against
+# its mavlink-mappings, runs the end-to-end test with it, then
 # the cookbook's ground station (examples/mavlink-gcs.cjs) against the cookbook's camera line.
 # Skips (exit 77) only when the npm registry cannot be reached.
 # Usage: run-node-e2e.sh SOURCE_ROOT BUILD_ROOT
@@ -30,6 +31,7 @@ if [ ! -f "$dir/node_modules/node-mavlink/package.json" ]; then
 fi
 export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 export NODE_PATH="$dir/node_modules"
+node "$src/tests/mavlink/check-layouts.cjs" "$build/tests/mavlink/mavlink-layouts"
 node "$src/tests/mavlink/e2e.cjs" "$build"
 
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
