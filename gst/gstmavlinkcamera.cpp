@@ -84,6 +84,7 @@
 #include "chtcommand.h"
 #include "chtinbox.h"
 #include "chtmavlink.h"
+#include "chtmavlinkcamera.h"
 #include "chtserial.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_mavlink_camera_debug);
@@ -168,35 +169,22 @@ struct Settings {
     std::string videoUri;
 };
 
-// Where a frame came from, and so where its answer goes.
-struct Sender {
-    sockaddr_storage address{};
-    socklen_t length = 0; // 0: the serial line
-    int version = 2;
-    std::uint8_t systemId = 0, componentId = 0;
-};
+// Where a frame came from, and so where its answer goes (length 0: the serial line).
+using Sender = mav::Endpoint;
+static_assert(sizeof(sockaddr_storage) <= sizeof(Sender::address));
 
-// A track command sent upstream, waiting for colorhisttrack's colorhisttrack-command-result.
-struct Request {
-    guint requestId = 0;
-    mav::CommandLong command;
-    Sender sender;
-    Clock::time_point deadline;
-    std::uint8_t mode = mav::kTrackingModeNone;
-    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    std::optional<mav::Result> answer; // set by the streaming thread
-    guint framesSince = 0;
-};
+Sender senderOf(const sockaddr_storage &a, socklen_t length)
+{
+    Sender e;
+    std::memcpy(e.address.data(), &a, length);
+    e.length = length;
+    return e;
+}
 
-// What the ground station asked for and what the frames show of it. Guarded by trackMutex.
-struct Track {
-    enum class Phase { Idle, Tracking, Lost } phase = Phase::Idle;
-    std::uint8_t mode = mav::kTrackingModeNone;
-    guint id = 0; // colorhisttrack's id of our target (from the result event)
-    double x0 = 0, y0 = 0, x1 = 0, y1 = 0; // normalised box
-    std::optional<Request> request; // at most one in flight: a burst cannot pile up targets
-    std::vector<guint> abandoned; // request ids answered without colorhisttrack (bounded)
-};
+const sockaddr *sockaddrOf(const Sender &e)
+{
+    return reinterpret_cast<const sockaddr *>(e.address.data());
+}
 
 struct Counters {
     std::atomic<guint64> received{0};
@@ -206,20 +194,13 @@ struct Counters {
     std::atomic<guint64> refused{0};
 };
 
-struct Peer {
-    sockaddr_storage address{};
-    socklen_t length = 0;
-    Clock::time_point lastHeard;
-    int version = 2;
-};
-
 // The link, touched only by start/stop and the I/O thread between them.
 struct Link {
     int fd = -1;
     bool udp = true;
     std::optional<sockaddr_storage> remote;
     socklen_t remoteLength = 0;
-    std::vector<Peer> peers; // ground stations heard from (udp)
+    mav::PeerTable peers{kMaxPeers, kPeerTimeout}; // ground stations heard from (udp)
     int lineVersion = 2; // of the last frame on the serial line
     mav::Parser parser;
     std::optional<mav::Signer> signer;
@@ -284,7 +265,7 @@ struct GstMavlinkCameraPrivate {
     std::mutex settingsMutex;
     Settings settings;
     std::mutex trackMutex;
-    Track track;
+    mav::TrackState track{kRequestTimeout}; // what the ground station asked for and got
     int width = 0, height = 0; // of the negotiated caps (trackMutex)
     double framerate = 0; // trackMutex
     std::mutex warningsMutex;
@@ -382,10 +363,9 @@ std::vector<std::uint8_t> frameFor(GstMavlinkCameraPrivate *priv, std::uint32_t 
 }
 
 void sendTo(GstMavlinkCameraPrivate *priv, const std::vector<std::uint8_t> &frame,
-    const sockaddr_storage &a, socklen_t l)
+    const sockaddr *a, socklen_t l)
 {
-    if (::sendto(priv->link.fd, frame.data(), frame.size(), MSG_NOSIGNAL,
-            reinterpret_cast<const sockaddr *>(&a), l)
+    if (::sendto(priv->link.fd, frame.data(), frame.size(), MSG_NOSIGNAL, a, l)
         == static_cast<ssize_t>(frame.size()))
         ++priv->counters.sent;
 }
@@ -410,10 +390,15 @@ void broadcast(GstMavlinkCamera *self, std::uint32_t id, const std::vector<std::
         return;
     }
     if (link.remote)
-        sendTo(priv, frameFor(priv, id, payload, 2), *link.remote, link.remoteLength);
-    for (const Peer &p : link.peers)
-        if (!(link.remote && sameAddress(p.address, p.length, *link.remote, link.remoteLength)))
-            sendTo(priv, frameFor(priv, id, payload, p.version), p.address, p.length);
+        sendTo(priv, frameFor(priv, id, payload, 2),
+            reinterpret_cast<const sockaddr *>(&*link.remote), link.remoteLength);
+    for (const mav::PeerTable::Peer &p : link.peers.peers()) {
+        const Sender &e = p.endpoint;
+        if (!(link.remote
+                && sameAddress(*reinterpret_cast<const sockaddr_storage *>(e.address.data()),
+                    e.length, *link.remote, link.remoteLength)))
+            sendTo(priv, frameFor(priv, id, payload, e.version), sockaddrOf(e), e.length);
+    }
 }
 
 // To the sender of a request only, in its MAVLink version.
@@ -427,34 +412,13 @@ void reply(GstMavlinkCamera *self, const Sender &to, std::uint32_t id,
     if (to.length == 0)
         writeLine(priv, frame);
     else
-        sendTo(priv, frame, to.address, to.length);
+        sendTo(priv, frame, sockaddrOf(to), to.length);
 }
 
-mav::CameraTrackingImageStatus currentStatus(GstMavlinkCameraPrivate *priv, bool &idle)
+mav::CameraTrackingImageStatus currentStatus(GstMavlinkCameraPrivate *priv)
 {
-    mav::CameraTrackingImageStatus s;
-    const float nan = std::nanf("");
-    s.pointX = s.pointY = s.radius = nan;
-    s.recTopX = s.recTopY = s.recBottomX = s.recBottomY = nan;
     std::lock_guard<std::mutex> lock(priv->trackMutex);
-    const Track &t = priv->track;
-    idle = t.phase == Track::Phase::Idle;
-    if (!idle) {
-        s.trackingStatus
-            = t.phase == Track::Phase::Lost ? mav::kTrackingCoasting : mav::kTrackingActive;
-        s.trackingMode = t.mode;
-        s.targetData = mav::kTargetDataInStatus;
-        s.recTopX = static_cast<float>(t.x0);
-        s.recTopY = static_cast<float>(t.y0);
-        s.recBottomX = static_cast<float>(t.x1);
-        s.recBottomY = static_cast<float>(t.y1);
-        if (t.mode == mav::kTrackingModePoint) {
-            s.pointX = static_cast<float>((t.x0 + t.x1) / 2);
-            s.pointY = static_cast<float>((t.y0 + t.y1) / 2);
-            s.radius = static_cast<float>((t.x1 - t.x0) / 2);
-        }
-    }
-    return s;
+    return priv->track.status();
 }
 
 mav::CameraInformation cameraInformation(GstMavlinkCameraPrivate *priv)
@@ -533,41 +497,22 @@ std::optional<mav::Result> startTracking(GstMavlinkCamera *self, const mav::Comm
             GST_WARNING_OBJECT(self, "box %g,%g-%g,%g denied: under a pixel", x0, y0, x1, y1);
             return mav::Result::Denied;
         }
-        Track &t = priv->track;
-        if (t.request) {
-            // One at a time: a burst cannot queue targets colorhisttrack must learn.
-            GST_DEBUG_OBJECT(self, "busy with request %u", t.request->requestId);
+        // One at a time: a burst cannot queue targets colorhisttrack must learn.
+        if (!priv->track.begin(
+                requestId, c.command, sender, mav::NormalBox{x0, y0, x1, y1}, mode, Clock::now())) {
+            GST_DEBUG_OBJECT(self, "busy: command %u temporarily rejected", c.command);
             return mav::Result::TemporarilyRejected;
         }
-        Request r;
-        r.requestId = requestId;
-        r.command = c;
-        r.sender = sender;
-        r.deadline = Clock::now() + kRequestTimeout;
-        r.mode = mode;
-        r.x0 = x0;
-        r.y0 = y0;
-        r.x1 = x1;
-        r.y1 = y1;
-        t.request = r;
     }
     if (!pushUpstream(self,
             gst_cht_command_event_new_add_request(
                 x0, y0, x1 - x0, y1 - y0, TRUE, "mavlink", requestId))) {
         GST_WARNING_OBJECT(self, "no colorhisttrack upstream took the target");
         std::lock_guard<std::mutex> lock(priv->trackMutex);
-        if (priv->track.request && priv->track.request->requestId == requestId)
-            priv->track.request.reset();
+        priv->track.cancel(requestId);
         return mav::Result::Failed;
     }
     return std::nullopt;
-}
-
-void rememberAbandoned(Track &t, guint requestId)
-{
-    t.abandoned.push_back(requestId);
-    if (t.abandoned.size() > 16)
-        t.abandoned.erase(t.abandoned.begin());
 }
 
 void sendAck(GstMavlinkCamera *self, const Sender &to, std::uint16_t command, mav::Result r);
@@ -576,28 +521,18 @@ void postCommandMessage(
 
 // Stops our own target only (never one an application started); a request in flight is
 // abandoned (its target is removed when colorhisttrack reports it) and acked FAILED.
-mav::Result stopTracking(GstMavlinkCamera *self, bool &wasTracking)
+mav::Result stopTracking(GstMavlinkCamera *self)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
-    guint id = 0;
-    std::optional<Request> dropped;
+    std::uint32_t id = 0;
+    std::optional<mav::TrackState::Finished> dropped;
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
-        Track &t = priv->track;
-        wasTracking = t.phase != Track::Phase::Idle;
-        id = t.id;
-        if (t.request) {
-            rememberAbandoned(t, t.request->requestId);
-            dropped = std::move(t.request);
-            t.request.reset();
-        }
-        t.phase = Track::Phase::Idle;
-        t.mode = mav::kTrackingModeNone;
-        t.id = 0;
+        id = priv->track.stop(dropped);
     }
     if (dropped) {
-        postCommandMessage(self, dropped->sender, dropped->command.command, mav::Result::Failed);
-        sendAck(self, dropped->sender, dropped->command.command, mav::Result::Failed);
+        postCommandMessage(self, dropped->sender, dropped->command, dropped->result);
+        sendAck(self, dropped->sender, dropped->command, dropped->result);
     }
     if (id)
         pushUpstream(self, gst_cht_command_event_new_remove(id));
@@ -752,8 +687,7 @@ std::optional<mav::Result> handleCommand(
     case mav::kCmdCameraStopTracking: {
         if (!forThisCamera(priv, c.param[0]))
             return mav::Result::Denied;
-        bool wasTracking = false; // the I/O loop says the end with one IDLE status
-        return stopTracking(self, wasTracking);
+        return stopTracking(self); // the I/O loop says the end with one IDLE status
     }
     default:
         return mav::Result::Unsupported;
@@ -782,8 +716,7 @@ void sendAck(GstMavlinkCamera *self, const Sender &to, std::uint16_t command, ma
 
 void sendStatus(GstMavlinkCamera *self, const Sender *to = nullptr)
 {
-    bool idle = false;
-    const mav::CameraTrackingImageStatus s = currentStatus(self->priv, idle);
+    const mav::CameraTrackingImageStatus s = currentStatus(self->priv);
     if (to)
         reply(self, *to, mav::kMsgCameraTrackingImageStatus, mav::pack(s));
     else
@@ -794,32 +727,17 @@ void sendStatus(GstMavlinkCamera *self, const Sender *to = nullptr)
 void finishRequest(GstMavlinkCamera *self)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
-    std::optional<Request> done;
-    mav::Result r = mav::Result::Failed;
+    std::optional<mav::TrackState::Finished> done;
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
-        Track &t = priv->track;
-        if (!t.request)
-            return;
-        if (t.request->answer) {
-            r = *t.request->answer;
-        } else if (Clock::now() >= t.request->deadline) {
-            // No answer: no colorhisttrack upstream, or no frame came. The target, should it
-            // start later, is removed then.
-            r = t.request->framesSince > 0 ? mav::Result::Failed : mav::Result::TemporarilyRejected;
-            rememberAbandoned(t, t.request->requestId);
-            GST_WARNING_OBJECT(
-                self, "no answer from colorhisttrack to request %u", t.request->requestId);
-        } else {
-            return;
-        }
-        done = std::move(t.request);
-        t.request.reset();
+        done = priv->track.finish(Clock::now());
     }
-    GST_INFO_OBJECT(self, "command %u from %u/%u: %s", done->command.command, done->sender.systemId,
-        done->sender.componentId, resultName(r));
-    postCommandMessage(self, done->sender, done->command.command, r);
-    sendAck(self, done->sender, done->command.command, r);
+    if (!done)
+        return;
+    GST_INFO_OBJECT(self, "command %u (request %u) from %u/%u: %s", done->command, done->requestId,
+        done->sender.systemId, done->sender.componentId, resultName(done->result));
+    postCommandMessage(self, done->sender, done->command, done->result);
+    sendAck(self, done->sender, done->command, done->result);
 }
 
 // Whether a valid frame passes signing and the allowed senders.
@@ -904,39 +822,20 @@ bool handleFrame(GstMavlinkCamera *self, const mav::Frame &f, Sender sender)
     return true;
 }
 
-void learnPeer(GstMavlinkCamera *self, const sockaddr_storage &from, socklen_t length, int version)
+void learnPeer(GstMavlinkCamera *self, const Sender &from)
 {
-    Link &link = self->priv->link;
-    const Clock::time_point now = Clock::now();
-    for (Peer &p : link.peers)
-        if (sameAddress(p.address, p.length, from, length)) {
-            p.lastHeard = now;
-            p.version = version;
-            return;
-        }
-    if (link.peers.size() >= kMaxPeers) {
-        auto oldest = std::min_element(link.peers.begin(), link.peers.end(),
-            [](const Peer &a, const Peer &b) { return a.lastHeard < b.lastHeard; });
-        GST_INFO_OBJECT(self, "no longer serving %s", addressString(oldest->address).c_str());
-        link.peers.erase(oldest);
-    }
-    GST_INFO_OBJECT(self, "serving %s", addressString(from).c_str());
-    link.peers.push_back(Peer{from, length, now, version});
+    if (self->priv->link.peers.heard(from, Clock::now()))
+        GST_INFO_OBJECT(self, "serving %s",
+            addressString(*reinterpret_cast<const sockaddr_storage *>(from.address.data()))
+                .c_str());
 }
 
 void forgetSilentPeers(GstMavlinkCamera *self)
 {
-    Link &link = self->priv->link;
-    const Clock::time_point now = Clock::now();
-    for (auto it = link.peers.begin(); it != link.peers.end();) {
-        if (now - it->lastHeard > kPeerTimeout) {
-            GST_INFO_OBJECT(
-                self, "%s went silent: no longer serving it", addressString(it->address).c_str());
-            it = link.peers.erase(it);
-        } else {
-            ++it;
-        }
-    }
+    for (const Sender &gone : self->priv->link.peers.forgetSilent(Clock::now()))
+        GST_INFO_OBJECT(self, "%s went silent: no longer serving it",
+            addressString(*reinterpret_cast<const sockaddr_storage *>(gone.address.data()))
+                .c_str());
 }
 
 // Feeds what arrived to the parser and handles its frames (from `from`, or the serial line).
@@ -955,16 +854,16 @@ void consume(GstMavlinkCamera *self, const std::uint8_t *data, std::size_t size,
     priv->counters.bad += (after.badFrames - before.badFrames)
         + (after.garbageBytes != before.garbageBytes ? 1 : 0);
     priv->counters.foreign += after.unknownFrames - before.unknownFrames;
-    Sender sender;
-    if (from) {
-        sender.address = *from;
-        sender.length = fromLength;
-    }
+    const Sender sender = from ? senderOf(*from, fromLength) : Sender{};
     for (const mav::Frame &f : frames) {
         if (!handleFrame(self, f, sender))
             continue;
+        Sender heard = sender;
+        heard.version = f.version;
+        heard.systemId = f.systemId;
+        heard.componentId = f.componentId;
         if (from)
-            learnPeer(self, *from, fromLength, f.version);
+            learnPeer(self, heard);
         else
             priv->link.lineVersion = f.version;
     }
@@ -1145,20 +1044,18 @@ void reopenSerial(GstMavlinkCamera *self)
 bool tracking(GstMavlinkCameraPrivate *priv)
 {
     std::lock_guard<std::mutex> lock(priv->trackMutex);
-    return priv->track.phase != Track::Phase::Idle;
+    return priv->track.phase() != mav::TrackState::Phase::Idle;
 }
 
 void ioLoop(GstMavlinkCamera *self)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
     Link &link = priv->link;
-    Clock::time_point nextHeartbeat = Clock::now(), lastStatus = Clock::now();
-    bool wasTracking = false;
+    Clock::time_point nextHeartbeat = Clock::now();
+    // Bounded for any rate, so that it fits the clock and never makes a busy loop.
+    mav::StatusSchedule statuses(kMaxStatusRate, kMaxStatusPeriodNs, Clock::now());
     while (!priv->quit.load()) {
         const double rate = statusRate(priv);
-        // Bounded for any rate, so that it fits the clock and never makes a busy loop.
-        const auto period = std::chrono::nanoseconds(
-            mav::periodNanoseconds(rate, kMaxStatusRate, kMaxStatusPeriodNs));
         const Clock::time_point now = Clock::now();
         finishRequest(self);
         if (now >= nextHeartbeat) {
@@ -1170,16 +1067,8 @@ void ioLoop(GstMavlinkCamera *self)
         }
         // "Sent while in active tracking": idle only when a ground station set an interval;
         // the end of tracking is said with one IDLE status.
-        const bool active = tracking(priv);
-        const bool streaming = rate > 0 && (active || priv->idleStatus.load());
-        Clock::time_point nextStatus = lastStatus + period;
-        if ((streaming && now >= nextStatus) || (wasTracking && !active)) {
+        if (statuses.step(now, rate, tracking(priv), priv->idleStatus.load()))
             sendStatus(self);
-            // Keep the average rate: the next one is due a period after this one was due.
-            lastStatus = (streaming && now - nextStatus < period) ? nextStatus : now;
-            nextStatus = lastStatus + period;
-        }
-        wasTracking = active;
         if (link.fd < 0 && link.vanished && now - link.lastReopen >= kReopenInterval)
             reopenSerial(self);
 
@@ -1187,8 +1076,8 @@ void ioLoop(GstMavlinkCamera *self)
         // 100 ms (which also catches a new status-rate or a SET_MESSAGE_INTERVAL).
         Clock::time_point wake
             = std::min(nextHeartbeat, Clock::now() + std::chrono::milliseconds(100));
-        if (streaming)
-            wake = std::min(wake, nextStatus);
+        if (statuses.next())
+            wake = std::min(wake, *statuses.next());
         if (link.fd < 0 && link.vanished)
             wake = std::min(wake, link.lastReopen + kReopenInterval);
         const auto ms
@@ -1246,7 +1135,7 @@ static gboolean gst_mavlink_camera_start(GstBaseTransform *trans)
     }
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
-        priv->track = Track{};
+        priv->track = mav::TrackState{kRequestTimeout};
     }
     priv->idleStatus = false;
     std::string what, why;
@@ -1327,35 +1216,19 @@ static gboolean gst_mavlink_camera_set_caps(GstBaseTransform *trans, GstCaps *in
 static void handleResult(GstMavlinkCamera *self, const GstChtCommandResult &r)
 {
     GstMavlinkCameraPrivate *priv = self->priv;
-    guint remove = 0;
+    const mav::Outcome outcome = r.outcome == GST_CHT_COMMAND_STARTED ? mav::Outcome::Started
+        : r.outcome == GST_CHT_COMMAND_REFUSED                        ? mav::Outcome::Refused
+                                                                      : mav::Outcome::Failed;
+    std::uint32_t remove = 0;
     {
         std::lock_guard<std::mutex> lock(priv->trackMutex);
-        Track &t = priv->track;
-        if (!t.request || t.request->requestId != r.request_id) {
-            const auto it = std::find(t.abandoned.begin(), t.abandoned.end(), r.request_id);
-            if (it != t.abandoned.end()) {
-                t.abandoned.erase(it);
-                remove = r.id; // answered without it already: not wanted any more
-            }
-        } else if (r.outcome == GST_CHT_COMMAND_STARTED) {
-            const Request &q = *t.request;
-            remove = t.phase != Track::Phase::Idle ? t.id : 0;
-            t.phase = Track::Phase::Tracking;
-            t.id = r.id;
-            t.mode = q.mode;
-            t.x0 = q.x0;
-            t.y0 = q.y0;
-            t.x1 = q.x1;
-            t.y1 = q.y1;
-            t.request->answer = mav::Result::Accepted;
-            GST_INFO_OBJECT(self, "tracking colorhisttrack target %u", t.id);
-        } else {
-            GST_WARNING_OBJECT(self, "colorhisttrack did not start the target: %s",
-                r.message ? r.message : "(no reason)");
-            t.request->answer
-                = r.outcome == GST_CHT_COMMAND_REFUSED ? mav::Result::Denied : mav::Result::Failed;
-        }
+        remove = priv->track.answer(r.request_id, outcome, r.id);
     }
+    if (outcome == mav::Outcome::Started)
+        GST_INFO_OBJECT(self, "request %u: colorhisttrack target %u", r.request_id, r.id);
+    else
+        GST_WARNING_OBJECT(self, "request %u: colorhisttrack did not start the target: %s",
+            r.request_id, r.message ? r.message : "(no reason)");
     wakeIo(priv);
     if (remove)
         pushUpstream(self, gst_cht_command_event_new_remove(remove));
@@ -1375,36 +1248,31 @@ static GstFlowReturn gst_mavlink_camera_transform_ip(GstBaseTransform *trans, Gs
 {
     auto *self = GST_MAVLINK_CAMERA(trans);
     GstMavlinkCameraPrivate *priv = self->priv;
-    std::unique_lock<std::mutex> lock(priv->trackMutex);
-    Track &t = priv->track;
-    if (t.request)
-        ++t.request->framesSince;
-    if (priv->width <= 0 || priv->height <= 0 || t.phase == Track::Phase::Idle)
-        return GST_FLOW_OK;
-    const double fw = priv->width, fh = priv->height;
-    const GstVideoRegionOfInterestMeta *ours = nullptr;
-    gpointer state = nullptr;
-    while (GstMeta *meta = gst_buffer_iterate_meta_filtered(
-               buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
-        auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
-        if (roi->id == static_cast<gint>(t.id)
-            && gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
-            ours = roi;
-            break;
+    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    mav::TrackState &t = priv->track;
+    const gint ourId = static_cast<gint>(t.targetId());
+    std::optional<mav::NormalBox> ours;
+    if (ourId > 0 && priv->width > 0 && priv->height > 0) {
+        const double fw = priv->width, fh = priv->height;
+        gpointer state = nullptr;
+        while (GstMeta *meta = gst_buffer_iterate_meta_filtered(
+                   buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
+            auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
+            if (roi->id == ourId
+                && gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
+                ours = mav::NormalBox{roi->x / fw, roi->y / fh,
+                    std::min(1.0, (roi->x + roi->w) / fw), std::min(1.0, (roi->y + roi->h) / fh)};
+                break;
+            }
         }
     }
-    if (ours) {
-        if (t.phase == Track::Phase::Lost)
-            GST_INFO_OBJECT(self, "target %u tracked again", t.id);
-        t.phase = Track::Phase::Tracking;
-        t.x0 = ours->x / fw;
-        t.y0 = ours->y / fh;
-        t.x1 = std::min(1.0, (ours->x + ours->w) / fw);
-        t.y1 = std::min(1.0, (ours->y + ours->h) / fh);
-    } else if (t.phase == Track::Phase::Tracking) {
-        GST_INFO_OBJECT(self, "target %u lost: coasting", t.id);
-        t.phase = Track::Phase::Lost;
-    }
+    const mav::TrackState::Phase before = t.phase();
+    t.frame(ours);
+    if (before == mav::TrackState::Phase::Tracking && t.phase() == mav::TrackState::Phase::Lost)
+        GST_INFO_OBJECT(self, "target %d lost: coasting", ourId);
+    else if (before == mav::TrackState::Phase::Lost
+        && t.phase() == mav::TrackState::Phase::Tracking)
+        GST_INFO_OBJECT(self, "target %d tracked again", ourId);
     return GST_FLOW_OK;
 }
 

@@ -35,11 +35,13 @@ gio_dep = dependency('gio-2.0')
 # Two plugin modules: colorhisttrack (colorhisttrack, tileservo, chtmetapublish) needs no OpenCV
 # at run time; chtoverlay (weightoverlay) draws with OpenCV.
 
-# The MAVLink 2 framing and messages, without GStreamer, so that they have plain unit tests
-# and a fuzz target.
+# The MAVLink 2 framing and messages, and the camera's state machines (track command, ground
+# stations, status schedule), without GStreamer, so that they have plain unit tests and a
+# fuzz target.
 # SHA-256 for message signing comes from GLib's GChecksum.
 glib_dep = dependency('glib-2.0')
-chtmavlink_lib = static_library('chtmavlink', 'chtmavlink.cpp', dependencies : [glib_dep],
+chtmavlink_lib = static_library('chtmavlink', 'chtmavlink.cpp', 'chtmavlinkcamera.cpp',
+  dependencies : [glib_dep],
   pic : true)
 chtmavlink_dep = declare_dependency(link_with : chtmavlink_lib, dependencies : [glib_dep],
   include_directories : include_directories('.'))

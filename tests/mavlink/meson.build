@@ -4,6 +4,9 @@
 mavlink_protocol = executable('test-mavlink-protocol', 'test_mavlink_protocol.cpp',
   dependencies : [chtmavlink_dep, gtest_dep])
 test('mavlink-protocol', mavlink_protocol, suite : 'mavlink')
+mavlink_camera_state = executable('test-mavlink-camera-state', 'test_mavlink_camera.cpp',
+  dependencies : [chtmavlink_dep, gtest_dep])
+test('mavlink-camera-state', mavlink_camera_state, suite : 'mavlink')
 mavlink_fuzz_replay = executable('mavlink-fuzz-replay', 'fuzz_parse.cpp', 'fuzz_replay.cpp',
   dependencies : [chtmavlink_dep])
 test('mavlink-fuzz-replay', mavlink_fuzz_replay, args : ['100000'], suite : 'mavlink',
