@@ -358,6 +358,7 @@ int main(int argc, char **argv)
     int counted = 0, central = 0, leftAt = -1;
     double sumDev = 0, maxDev = 0;
     bool tracking = o.mode != Mode::Mavlink;
+    int commandSentAt = -1; // the frame TRACK_RECTANGLE was sent after (mavlink)
     for (int n = 0; n < o.frames; ++n) {
         targetCentre(n, tx, ty);
         renderView(scene, camX, camY, tx, ty, rng, view);
@@ -398,22 +399,31 @@ int main(int argc, char **argv)
             gst_sample_unref(s);
             if (!tracking) {
                 // The ground station picks the target in the first frame, as an operator would.
-                mav::CommandLong cmd;
-                cmd.command = mav::kCmdCameraTrackRectangle;
-                cmd.targetSystem = 1;
-                cmd.targetComponent = mav::kCompIdCamera;
-                cmd.param[0] = static_cast<float>(start.x) / kViewW;
-                cmd.param[1] = static_cast<float>(start.y) / kViewH;
-                cmd.param[2] = static_cast<float>(start.x + start.width) / kViewW;
-                cmd.param[3] = static_cast<float>(start.y + start.height) / kViewH;
-                station.send(cmd);
-                for (int i = 0; i < 100 && !station.ack; ++i)
-                    station.poll(20);
-                if (!station.ack || station.ack->result != mav::Result::Accepted) {
-                    std::fprintf(stderr, "closed-loop-sim: TRACK_RECTANGLE not accepted\n");
+                // mavlinkcamera acks once colorhisttrack has started the target on a frame, so
+                // the frames keep coming while it waits (a busy camera asks to try again).
+                while (station.poll(0)) { }
+                if (station.ack && station.ack->result == mav::Result::Accepted) {
+                    tracking = true;
+                } else if (station.ack && station.ack->result != mav::Result::TemporarilyRejected) {
+                    std::fprintf(stderr, "closed-loop-sim: TRACK_RECTANGLE result %d\n",
+                        static_cast<int>(station.ack->result));
                     return 1;
+                } else if (commandSentAt >= 0 && !station.ack && n - commandSentAt > 50) {
+                    std::fprintf(stderr, "closed-loop-sim: no ack for TRACK_RECTANGLE\n");
+                    return 1;
+                } else if (commandSentAt < 0 || station.ack) {
+                    mav::CommandLong cmd;
+                    cmd.command = mav::kCmdCameraTrackRectangle;
+                    cmd.targetSystem = 1;
+                    cmd.targetComponent = mav::kCompIdCamera;
+                    cmd.param[0] = static_cast<float>(start.x) / kViewW;
+                    cmd.param[1] = static_cast<float>(start.y) / kViewH;
+                    cmd.param[2] = static_cast<float>(start.x + start.width) / kViewW;
+                    cmd.param[3] = static_cast<float>(start.y + start.height) / kViewH;
+                    station.ack.reset();
+                    station.send(cmd);
+                    commandSentAt = n;
                 }
-                tracking = true;
             } else {
                 // A status sent after this frame went through reports this frame.
                 while (station.poll(0)) { }

@@ -134,7 +134,8 @@ def run_line(origin, line, workdir, rtsp):
                 got += chunk
         except BlockingIOError:
             pass
-        if len(got) < 50:
+        # tileservo writes a byte a frame; mavlinkcamera, idle, only its heartbeats (checked below).
+        if len(got) < 50 and "mavlinkcamera" not in line:
             return f"only {len(got)} servo bytes arrived: {line}"
         if "mavlinkcamera" in line and not mavlink_heartbeats([got]):
             return f"no MAVLink heartbeat on the serial line: {line}"
