@@ -45,6 +45,7 @@ struct Command {
     std::uint32_t id = 0; // Add: the new target's id; Remove: the target's
     BoxRequest box; // Add
     std::string origin; // for the log: "roi", "signal", "mouse", "event", ...
+    std::uint32_t requestId = 0; // Add: the sender's request id to echo back (0 = none)
 };
 
 using TargetBoxes = std::vector<std::pair<std::uint32_t, cht::Box>>;
@@ -59,8 +60,10 @@ public:
     void replace(const std::vector<cht::Box> &boxes, const std::string &origin = "roi");
     // Queues a new target; returns its id, or 0 with `problem` set when the box is empty,
     // (once a frame has been seen) lies outside the frame, or the targets present and queued
-    // already reach the max-targets bound.
-    std::uint32_t add(const BoxRequest &box, const std::string &origin, std::string *problem);
+    // already reach the max-targets bound. `requestId` travels with the command to the
+    // streaming thread (see Command).
+    std::uint32_t add(const BoxRequest &box, const std::string &origin, std::string *problem,
+        std::uint32_t requestId = 0);
     // The max-targets bound add() checks. The element checks it again when it applies the
     // commands (a drag is only checked there, and a queued removal may not take place).
     void setMaxTargets(std::size_t maxTargets);

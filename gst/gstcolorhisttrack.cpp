@@ -346,7 +346,7 @@ static gboolean gst_color_hist_track_command_event(GstColorHistTrack *self, GstE
     if (ok && c.action == GST_CHT_COMMAND_ADD) {
         ok = self->priv->inbox.add(
                  chtgst::BoxRequest{c.x, c.y, c.width, c.height, c.normalized != FALSE}, "event",
-                 &problem)
+                 &problem, c.request_id)
             != 0;
     } else if (ok && c.action == GST_CHT_COMMAND_REMOVE) {
         ok = self->priv->inbox.remove(c.id, "event");
@@ -562,9 +562,11 @@ const cht::ImageView *trackerView(State &st, const cht::ImageView &view, chtgst:
     return &st.scaled.view();
 }
 
-// Applies the inbox's commands (boxes in the video's pixels, or normalised to it).
+// Applies the inbox's commands (boxes in the video's pixels, or normalised to it). An add with
+// a request id gets a colorhisttrack-command-result event in `results`, pushed downstream
+// before this frame.
 void applyCommands(GstColorHistTrack *self, State &st, const Settings &settings,
-    const cht::ImageView &view, chtgst::Outbox &out)
+    const cht::ImageView &view, chtgst::Outbox &out, std::vector<GstEvent *> &results)
 {
     const int vw = GST_VIDEO_INFO_WIDTH(&st.info), vh = GST_VIDEO_INFO_HEIGHT(&st.info);
     std::size_t overMax = 0;
@@ -585,15 +587,27 @@ void applyCommands(GstColorHistTrack *self, State &st, const Settings &settings,
                 if (overMaxOrigins.find(c.origin) == std::string::npos)
                     overMaxOrigins += (overMaxOrigins.empty() ? "" : ", ") + c.origin;
                 ++overMax;
+                if (c.requestId != 0)
+                    results.push_back(gst_cht_command_result_event_new(
+                        c.requestId, GST_CHT_COMMAND_REFUSED, 0, "max-targets reached"));
                 break;
             }
             const cht::Box box = c.box.toPixels(vw, vh);
-            if (cht::Status s = st.tracker->add(c.id, view, toTracker(st, box)); s)
+            const cht::Status s = st.tracker->add(c.id, view, toTracker(st, box));
+            if (s)
                 GST_INFO_OBJECT(self, "target %u started at %s (%s)", c.id,
                     cht::formatBoxList({box}).c_str(), c.origin.c_str());
             else
                 out.warnings.push_back("target " + std::to_string(c.id) + " from " + c.origin
                     + " not started: " + s.message());
+            if (c.requestId != 0) {
+                const bool badBox = s.code() == cht::StatusCode::EmptyBox
+                    || s.code() == cht::StatusCode::BoxOutsideImage;
+                results.push_back(gst_cht_command_result_event_new(c.requestId,
+                    s ? GST_CHT_COMMAND_STARTED
+                      : (badBox ? GST_CHT_COMMAND_REFUSED : GST_CHT_COMMAND_FAILED),
+                    s ? c.id : 0, s ? nullptr : s.message().c_str()));
+            }
             break;
         }
         }
@@ -719,7 +733,8 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         out.post(GST_ELEMENT(self));
         return GST_FLOW_OK;
     }
-    applyCommands(self, st, settings, *tracked, out);
+    std::vector<GstEvent *> results;
+    applyCommands(self, st, settings, *tracked, out, results);
     const std::vector<chtgst::RoiEntry> detections = settings.seedRoiType.empty()
         ? std::vector<chtgst::RoiEntry>{}
         : chtgst::roisOf(buf, g_quark_from_string(settings.seedRoiType.c_str()));
@@ -758,6 +773,9 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         out.messages.push_back(m);
     priv->inbox.publish(videoBoxes(st), view.width, view.height);
     out.post(GST_ELEMENT(self));
+    // After publish(), so that a sender removing the target it was just told of finds it.
+    for (GstEvent *e : results)
+        gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans), e);
     return GST_FLOW_OK;
 }
 
