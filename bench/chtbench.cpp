@@ -1009,9 +1009,15 @@ bool motSet(const fs::path &dir, const Options &opt, Json &json)
             = fs::exists(seqDir / "gt" / "gt.txt") ? seqDir / "gt" / "gt.txt" : seqDir / "gt.txt";
         std::vector<fs::path> files;
         std::error_code ec;
-        for (const auto &e : fs::directory_iterator(imgDir, ec))
-            if (e.path().extension() == ".jpg")
+        // JPEG frames as MOTChallenge ships them; PNG as well (the tests' lossless ones).
+        std::string ext;
+        for (const auto &e : fs::directory_iterator(imgDir, ec)) {
+            const std::string x = e.path().extension().string();
+            if ((x == ".jpg" || x == ".png") && (ext.empty() || x == ext)) {
+                ext = x;
                 files.push_back(e.path());
+            }
+        }
         std::sort(files.begin(), files.end());
         if (opt.maxFrames > 0 && static_cast<int>(files.size()) > opt.maxFrames)
             files.resize(static_cast<std::size_t>(opt.maxFrames));
@@ -1020,12 +1026,12 @@ bool motSet(const fs::path &dir, const Options &opt, Json &json)
             text ? std::string(text->begin(), text->end()) : std::string(), &error);
         if (files.empty() || !truth) {
             std::fprintf(stderr, "chtbench: %s: %s\n", seqDir.c_str(),
-                files.empty() ? "no img1/*.jpg" : error.c_str());
+                files.empty() ? "no img1/*.jpg|png" : error.c_str());
             return false;
         }
         truth->resize(files.size());
         chtbench::EncodedSequence enc;
-        enc.mime = "image/jpeg";
+        enc.mime = ext == ".png" ? "image/png" : "image/jpeg";
         for (const auto &f : files)
             enc.images.push_back(*readFile(f));
         cv::Mat first = cv::imdecode(enc.images[0], cv::IMREAD_UNCHANGED);

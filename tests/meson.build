@@ -71,6 +71,10 @@ if chtbench.found()
   test('bench-scoring', find_program('check-bench-scoring.sh'),
     args : [chtbench.full_path(), meson.current_build_dir() / 'bench-scoring'],
     depends : [chtbench, gstcolorhisttrack], suite : 'bench', timeout : 120)
+  # --mot end to end on a tiny MOTChallenge folder with hand-computed identity scores.
+  test('bench-mot', find_program('check-bench-mot.sh'),
+    args : [chtbench.full_path(), meson.current_build_dir() / 'bench-mot'],
+    depends : [chtbench, gstcolorhisttrack], suite : 'bench', timeout : 120)
 endif
 # The plots' drawing on a hand-made result: zero-AUC bars stay visible.
 if debian_python.found()
