@@ -367,6 +367,51 @@ std::vector<Sequence> generatedSequences(int frames, bool few, std::string *erro
                 s.targets[1].x0 = s.width - s.targets[0].x0 - s.targets[0].width;
                 s.targets[1].vx = -s.targets[0].vx;
             }},
+        // Leaving and coming back (issue 19): the target swings out of the right edge (about
+        // 13 frames wholly outside, more partly) and back, while a look-alike of the same
+        // colours stands still in the top left corner. Honest: no box while it is out, none
+        // on the look-alike, the box back on the target when it returns.
+        {"gen-leave",
+            [](auto &s) {
+                cht::synth::TargetSpec &t = s.targets[0];
+                t.width = 40;
+                t.height = 60;
+                t.x0 = 200;
+                t.y0 = 110;
+                t.vx = t.vy = 0;
+                t.wobbleX = 170;
+                t.wobbleY = 0;
+                t.wobblePeriod = 120;
+                t.bounce = false;
+                cht::synth::TargetSpec look = t;
+                look.x0 = 40;
+                look.y0 = 20;
+                look.wobbleX = 0;
+                look.bounce = true;
+                s.targets.push_back(look);
+            }},
+        // Hidden while a look-alike passes over its place: the target (moving right at 1 px a
+        // frame) vanishes for 20 frames, and during them a look-alike crosses where it was,
+        // right to left at 4 px a frame.
+        {"gen-hide",
+            [](auto &s) {
+                cht::synth::TargetSpec &t = s.targets[0];
+                t.width = 40;
+                t.height = 60;
+                t.x0 = 100;
+                t.y0 = 110;
+                t.vx = 1;
+                t.vy = 0;
+                t.wobbleX = t.wobbleY = 0;
+                t.occludedFrom = 40;
+                t.occludedTo = 60;
+                cht::synth::TargetSpec look = t;
+                look.occludedFrom = look.occludedTo = -1;
+                look.x0 = 360;
+                look.vx = -4;
+                look.bounce = false;
+                s.targets.push_back(look);
+            }},
     };
     std::vector<Sequence> out;
     std::uint32_t seed = 100;
@@ -411,6 +456,7 @@ struct RunResult {
     int missing = 0; // scored frames without a box
     int hidden = 0; // frames where the target is invisible (NaN ground truth)
     int boxesWhileHidden = 0; // of those, frames where the tracker still showed a box
+    chtbench::LongTermScores longTerm;
     bool ran = false;
     std::string error;
 };
@@ -423,6 +469,7 @@ RunResult scoreRun(const Sequence &seq, const std::vector<RectF> &boxes, std::ve
     std::vector<RectF> got = boxes;
     got.resize(truth.size(), RectF{0, 0, 0, 0, false});
     r.scores = chtbench::score(truth, got);
+    r.longTerm = chtbench::longTerm(truth, got);
     for (std::size_t i = 1; i < truth.size(); ++i) {
         if (truth[i].valid && !got[i].valid)
             ++r.missing;
@@ -620,6 +667,11 @@ bool accuracySet(
                 tj["frames_without_box"] = r.missing;
                 tj["hidden_frames"] = r.hidden;
                 tj["boxes_while_hidden"] = r.boxesWhileHidden;
+                tj["lt_precision"] = r.longTerm.precision;
+                tj["lt_recall"] = r.longTerm.recall;
+                tj["lt_f"] = r.longTerm.f;
+                tj["boxes_shown"] = r.longTerm.shown;
+                tj["boxes_wrong"] = r.longTerm.wrong;
                 tj["success"] = r.scores.success;
                 tj["precision"] = r.scores.precision;
                 tj["ms"] = spreadJson(r.ms);
@@ -665,6 +717,7 @@ bool accuracySet(
 
     // Summary per path and tracker.
     Json summary = Json::object();
+    std::vector<std::string> longTermRows; // "precision recall F wrong%" per tracker and path
     std::printf("\n%s: mean success AUC over %zu sequences / precision at 20 px / median and p99 "
                 "element ms per frame\n",
         setName.c_str(), seqs.size());
@@ -681,10 +734,12 @@ bool accuracySet(
                 continue;
             }
             std::vector<chtbench::Scores> sc;
+            std::vector<chtbench::LongTermScores> lt;
             std::vector<double> ms;
             int missing = 0, hidden = 0, shown = 0, scored = 0;
             for (const auto &r : it->second) {
                 sc.push_back(r.scores);
+                lt.push_back(r.longTerm);
                 ms.insert(ms.end(), r.rawMs.begin(), r.rawMs.end());
                 missing += r.missing;
                 hidden += r.hidden;
@@ -704,6 +759,15 @@ bool accuracySet(
             tj["frames_without_box"] = missing;
             tj["hidden_frames"] = hidden;
             tj["boxes_while_hidden"] = shown;
+            const chtbench::LongTermScores lts = chtbench::averageLongTerm(lt);
+            tj["lt_precision"] = lts.precision;
+            tj["lt_recall"] = lts.recall;
+            tj["lt_f"] = lts.f;
+            tj["boxes_shown"] = lts.shown;
+            tj["boxes_wrong"] = lts.wrong;
+            tj["wrong_share"] = chtbench::wrongShare(lts);
+            longTermRows.push_back(fmt("%.3f", lts.precision) + " " + fmt("%.3f", lts.recall) + " "
+                + fmt("%.3f", lts.f) + " " + fmt("%.1f%%", 100 * chtbench::wrongShare(lts)));
             Json per = Json::array();
             for (const auto &r : it->second)
                 per.push(r.scores.auc);
@@ -739,6 +803,21 @@ bool accuracySet(
             std::printf("  %.3f", sum / n);
         }
         std::printf("\n");
+    }
+    // Long-term scores at the tracker's own decision to show a box (rows as the loop above).
+    std::printf("%s: long-term precision / recall / F / share of shown boxes on nothing of the "
+                "target\n",
+        setName.c_str());
+    {
+        std::size_t row = 0;
+        for (const TrackerDef &t : opt.trackers) {
+            std::printf("%-10s", t.name.c_str());
+            for (const auto &p : opt.paths)
+                std::printf(" %26s",
+                    all[p].count(t.name) && row < longTermRows.size() ? longTermRows[row++].c_str()
+                                                                      : "-");
+            std::printf("\n");
+        }
     }
     // Time ratios of ours to CSRT and MOSSE on each path (pooled medians, same run).
     for (const auto &p : opt.paths) {

@@ -164,6 +164,47 @@ Spread spread(std::vector<double> values)
     return s;
 }
 
+LongTermScores longTerm(const std::vector<RectF> &truth, const std::vector<RectF> &boxes)
+{
+    LongTermScores s;
+    double precisionSum = 0, recallSum = 0;
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+        const bool shown = i < boxes.size() && boxes[i].valid;
+        const double o = shown && truth[i].valid ? iou(truth[i], boxes[i]) : 0.0;
+        if (shown) {
+            ++s.shown;
+            precisionSum += o;
+            s.wrong += o <= 0.0 ? 1 : 0;
+        }
+        if (truth[i].valid) {
+            ++s.visible;
+            recallSum += o;
+        }
+    }
+    s.precision = s.shown > 0 ? precisionSum / s.shown : 0.0;
+    s.recall = s.visible > 0 ? recallSum / s.visible : 0.0;
+    s.f = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+    return s;
+}
+
+LongTermScores averageLongTerm(const std::vector<LongTermScores> &perSequence)
+{
+    LongTermScores s;
+    if (perSequence.empty())
+        return s;
+    for (const LongTermScores &q : perSequence) {
+        s.precision += q.precision;
+        s.recall += q.recall;
+        s.shown += q.shown;
+        s.visible += q.visible;
+        s.wrong += q.wrong;
+    }
+    s.precision /= perSequence.size();
+    s.recall /= perSequence.size();
+    s.f = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+    return s;
+}
+
 std::optional<MotTruth> parseMotTruth(const std::string &text, std::string *error)
 {
     MotTruth out;

@@ -44,6 +44,25 @@ Scores average(const std::vector<Scores> &perSequence);
 // tabs or spaces; "NaN" fields make an invalid box. Converted to 0-based x, y.
 std::optional<std::vector<RectF>> parseGroundTruth(const std::string &text, std::string *error);
 
+// Long-term scores at the tracker's own decision to show a box, as VOT's long-term challenge
+// measures them at one threshold. Frame 0 (the start) is not scored. precision: mean IoU over
+// the frames with a box shown (a box while the target is invisible counts 0); recall: mean IoU
+// over the frames where the target is visible (no box counts 0); f = 2 P R / (P + R).
+// wrong: shown boxes that overlap nothing of the target (IoU 0, or the target invisible):
+// the tracker was confidently wrong there.
+struct LongTermScores {
+    double precision = 0, recall = 0, f = 0;
+    int shown = 0, visible = 0, wrong = 0;
+};
+LongTermScores longTerm(const std::vector<RectF> &truth, const std::vector<RectF> &boxes);
+// A set's figures: precision and recall are the means over its sequences, f is made of those
+// means (as VOT does), wrong and shown are summed (wrongShare() = the set's share).
+LongTermScores averageLongTerm(const std::vector<LongTermScores> &perSequence);
+inline double wrongShare(const LongTermScores &s)
+{
+    return s.shown > 0 ? static_cast<double>(s.wrong) / s.shown : 0.0;
+}
+
 // MOTChallenge ground truth (gt.txt: frame,id,x,y,w,h,conf,...; 1-based frames and pixels):
 // per frame (0-based), the people visible in it. Lines with conf 0 (ignored regions) are left
 // out.

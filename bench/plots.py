@@ -307,6 +307,14 @@ def tables(d):
                 f"{r['frames_without_box']}/{r['scored_frames']} · "
                 f"{r['boxes_while_hidden']}/{r['hidden_frames']}"
                 if r and "hidden_frames" in r else "-"))
+        if any("lt_f" in s["summary"][p].get(t, {}) for p in paths for t in d["trackers"]):
+            lines.append(f"#### {name}: long-term precision · recall · F, and shown boxes that "
+                         "overlap nothing of the target (of all shown boxes)")
+            lines.append("")
+            lines += path_table(d, s, paths, lambda r: (
+                f"{f3(r['lt_precision'])} · {f3(r['lt_recall'])} · {f3(r['lt_f'])} · "
+                f"{100 * r['wrong_share']:.1f} %"
+                if r and "lt_f" in r else "-"))
         ratios = s["summary"].get("time_ratio", {})
         if ratios:
             lines.append(f"#### {name}: median time ratios, same run")

@@ -146,3 +146,34 @@ TEST(Metrics, MotIdentityScoresByHand)
     EXPECT_DOUBLE_EQ(s.idf1, 0.5);
     EXPECT_DOUBLE_EQ(s.onOtherShare, 0.25);
 }
+
+TEST(Metrics, LongTermScoresByHand)
+{
+    // Frame 0 is the start. Frames 1-4: visible, box IoU 1; visible, box IoU 1/3 (8 px off a
+    // 16 px square... see below); visible, no box; invisible, a box shown (wrong).
+    const RectF sq{0, 0, 16, 16}, off{8, 0, 16, 16}, none{0, 0, 0, 0, false};
+    const RectF hidden{0, 0, 0, 0, false};
+    const std::vector<RectF> truth = {sq, sq, sq, sq, hidden, sq};
+    const std::vector<RectF> boxes = {sq, sq, off, none, sq, RectF{40, 40, 16, 16}};
+    const LongTermScores s = longTerm(truth, boxes);
+    // Shown on frames 1, 2, 4, 5: IoU 1, 1/3, 0 (hidden), 0 (far away): precision 4/3 / 4.
+    EXPECT_EQ(s.shown, 4);
+    EXPECT_EQ(s.wrong, 2);
+    EXPECT_NEAR(s.precision, (1 + 1.0 / 3) / 4, 1e-12);
+    // Visible on 1, 2, 3, 5: IoU 1, 1/3, 0 (no box), 0: recall 4/3 / 4.
+    EXPECT_EQ(s.visible, 4);
+    EXPECT_NEAR(s.recall, (1 + 1.0 / 3) / 4, 1e-12);
+    EXPECT_NEAR(s.f, (1 + 1.0 / 3) / 4, 1e-12);
+    EXPECT_DOUBLE_EQ(wrongShare(s), 0.5);
+    // A set: means of precision and recall, f of the means, wrong boxes pooled.
+    LongTermScores perfect;
+    perfect.precision = perfect.recall = perfect.f = 1;
+    perfect.shown = perfect.visible = 4;
+    const LongTermScores set = averageLongTerm({s, perfect});
+    const double p = ((1 + 1.0 / 3) / 4 + 1) / 2;
+    EXPECT_NEAR(set.precision, p, 1e-12);
+    EXPECT_NEAR(set.f, p, 1e-12);
+    EXPECT_EQ(set.wrong, 2);
+    EXPECT_EQ(set.shown, 8);
+    EXPECT_DOUBLE_EQ(wrongShare(set), 0.25);
+}
