@@ -258,6 +258,11 @@ std::vector<PropertyRow> buildTable()
         uintRow("max-lost-frames", "Max lost frames",
             "Frames a target may stay lost before it is dropped; 0 = never",
             CHT_FIELD(params.maxLostFrames), 0, G_MAXINT),
+        doubleRow("border-exit", "Border exit",
+            "A target lost while its box lay within this share (0..1) of its shorter side of the "
+            "frame's edge has left the view, and is regained only at the edge (not on a "
+            "look-alike inside the frame); 0 = regained anywhere",
+            CHT_FIELD(params.borderExit), 0.0, 1.0),
         doubleRow("exclusion-iou", "Exclusion overlap",
             "Two tracked targets whose boxes overlap by at least this IoU (0..1) may not both "
             "keep them: the less confident one is lost (no box, searched for as a lost target) "

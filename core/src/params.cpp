@@ -132,6 +132,13 @@ const Check kChecks[] = {
                 : "max lost frames " + std::to_string(p.maxLostFrames) + " is negative";
         },
         [](TrackerParams &p, const TrackerParams &fb) { p.maxLostFrames = fb.maxLostFrames; }},
+    {"borderExit",
+        [](const TrackerParams &p, PixelFormat) {
+            return inUnit(p.borderExit)
+                ? std::string()
+                : "border exit share " + num(p.borderExit) + " is outside 0..1";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.borderExit = fb.borderExit; }},
     {"exclusionIou",
         [](const TrackerParams &p, PixelFormat) {
             return inUnit(p.exclusionIou)

@@ -78,6 +78,7 @@ Status Tracker::init(const ImageView &image, const Box &box)
     typicalTemplate_ = 0.0;
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
+    outOfView_ = false;
     framesSinceScale_ = 0;
     scale_ = 1.0;
     particles_.reset(); // created at the first particle step
@@ -123,6 +124,16 @@ Status Tracker::init(const ImageView &image, const Box &box)
     return Status::ok();
 }
 
+bool Tracker::atBorder(const Box &b) const
+{
+    if (params_.borderExit <= 0.0)
+        return false;
+    const int margin = std::max(
+        2, static_cast<int>(std::lround(params_.borderExit * std::min(b.width, b.height))));
+    return b.x <= margin || b.y <= margin || b.x + b.width >= width_ - margin
+        || b.y + b.height >= height_ - margin;
+}
+
 void Tracker::markLost()
 {
     if (!initialized_ || state_ == TargetState::Lost)
@@ -131,6 +142,7 @@ void Tracker::markLost()
     // A target regained this frame and lost again at once goes on counting its lost frames.
     lostFrames_ = frameStartLostFrames_ + 1;
     lowFrames_ = 0;
+    outOfView_ = false; // another target holds its place: it is inside the frame
     // Where it was last seen before this frame: this frame's place is the one taken.
     centerX_ = lastGoodX_ = frameStartGoodX_;
     centerY_ = lastGoodY_ = frameStartGoodY_;
@@ -432,7 +444,13 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     const bool lossEnabled = params_.lostThreshold > 0.0;
     bool learnNow = false;
     if (state_ == TargetState::Lost) {
-        if (out.confidence >= params_.reacquireThreshold) {
+        Box candidate = box_;
+        candidate.x += bestDx;
+        candidate.y += bestDy;
+        // A target that left through the border comes back through it.
+        const bool mayRegain = !outOfView_ || atBorder(candidate);
+        if (out.confidence >= params_.reacquireThreshold && mayRegain) {
+            outOfView_ = false;
             state_ = TargetState::Tracking;
             out.event = TargetEvent::Reacquired;
             lostFrames_ = 0;
@@ -460,6 +478,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 centerX_ = lastGoodX_;
                 centerY_ = lastGoodY_;
                 setBoxFromState(bounds);
+                outOfView_ = atBorder(box_);
             }
         } else {
             lowFrames_ = 0;
@@ -557,6 +576,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     out.state = state_;
     lastConfidence_ = out.confidence;
     out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
+    out.outOfView = state_ == TargetState::Lost && outOfView_;
     if (result)
         *result = out;
     return Status::ok();

@@ -267,3 +267,56 @@ TEST(Tracker, LocalSearchWidensAfterAnUnsureFrame)
     EXPECT_FALSE(r.localSearch);
     EXPECT_EQ(r.radius, p.searchRadius);
 }
+
+// Leaving the view: the target swings out of the right edge and back while a look-alike of the
+// same colours stands inside the frame. Lost at the border, it is regained only at the border:
+// never on the look-alike, and on the target once it is back. With border-exit off the lost
+// search takes the look-alike at full confidence and keeps it (the failure this prevents).
+TEST(Tracker, ATargetThatLeftThroughTheBorderComesBackThroughIt)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 120, 1, 107);
+    synth::TargetSpec &t = s.targets[0];
+    t.width = 40;
+    t.height = 60;
+    t.x0 = 200;
+    t.y0 = 110;
+    t.vx = t.vy = 0;
+    t.wobbleX = 170;
+    t.wobbleY = 0;
+    t.wobblePeriod = 120;
+    t.bounce = false;
+    synth::TargetSpec look = t;
+    look.x0 = 40;
+    look.y0 = 20;
+    look.wobbleX = 0;
+    look.bounce = true;
+    s.targets.push_back(look);
+    synth::SequenceGenerator gen(s);
+    for (const double exit : {0.0, 0.25}) {
+        TrackerParams p;
+        p.borderExit = exit;
+        Tracker tr(p);
+        std::vector<std::uint8_t> rgb;
+        gen.render(0, rgb);
+        ASSERT_TRUE(tr.init(
+            ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), gen.truth(0, 0)));
+        int onLookalike = 0, outOfView = 0;
+        TrackResult r;
+        for (int n = 1; n < 80; ++n) {
+            gen.render(n, rgb);
+            ASSERT_TRUE(
+                tr.update(ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), &r));
+            if (r.state == TargetState::Tracking && overlap(r.box, gen.truth(1, n)) > 0)
+                ++onLookalike;
+            outOfView += r.outOfView ? 1 : 0;
+        }
+        if (exit == 0.0) {
+            EXPECT_GT(onLookalike, 30) << "without the border rule the look-alike takes it";
+        } else {
+            EXPECT_EQ(onLookalike, 0);
+            EXPECT_GE(outOfView, 13); // at least the frames it is wholly outside
+            EXPECT_EQ(r.state, TargetState::Tracking);
+            EXPECT_GT(overlap(r.box, gen.truth(0, 79)), 0.7);
+        }
+    }
+}

@@ -230,6 +230,11 @@ struct TrackerParams {
     double lostThreshold = 0.35;
     int lostAfterFrames = 2;
     double reacquireThreshold = 0.5;
+    // Leaving the view: a target lost while its last confident box lay within this share of its
+    // shorter side of the frame's edge left through that edge; it is regained only by a window
+    // that touches an edge the same way (an object comes back into view through the border, and
+    // a look-alike inside the frame does not take its id). 0 = off.
+    double borderExit = 0.25;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;
@@ -245,7 +250,8 @@ struct TrackerParams {
     {
         return std::tie(colorBits, colorSpace, searchRadius, local, backgroundBorder, weights,
             method, particle, adapt, templateCue, scale, colorLearningRate, learnThreshold,
-            lostThreshold, lostAfterFrames, reacquireThreshold, maxLostFrames, exclusionIou);
+            lostThreshold, lostAfterFrames, reacquireThreshold, borderExit, maxLostFrames,
+            exclusionIou);
     }
 };
 CHT_TIED_EQUALITY(TrackerParams);

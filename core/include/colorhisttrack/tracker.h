@@ -63,6 +63,9 @@ struct TrackResult {
     // its best lay on its edge, so the search of radius m decided.
     bool localSearch = false;
     bool widened = false;
+    // Lost after leaving through the frame's border (TrackerParams::borderExit): it is regained
+    // only at the border.
+    bool outOfView = false;
 };
 
 class ParticleFilter;
@@ -136,6 +139,8 @@ private:
     // The local search's box (the predicted place) and radius; false when this frame searches
     // radius m around the box (off, no motion seen yet, the last frame unsure, or fast).
     bool localSearchArea(Box *area, int *radius) const;
+    // Whether `b` lies within borderExit of its shorter side of the frame's edge.
+    bool atBorder(const Box &b) const;
     // Whether the colours agree with resizing the box by `factor` about its centre.
     bool colorAgreesWithScale(const ImageView &image, double factor);
 
@@ -182,6 +187,7 @@ private:
     // Smoothed velocity (pixels per frame) and frames observed, for method = Auto.
     double velocityX_ = 0.0, velocityY_ = 0.0;
     double lastConfidence_ = 1.0; // the last update's confidence
+    bool outOfView_ = false; // lost after leaving through the border (borderExit)
     int motionFrames_ = 0;
     bool usedParticles_ = false;
     WindowCost particleCost_;
