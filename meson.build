@@ -50,8 +50,20 @@ if gtest_dep.found()
   subdir('tests')
 endif
 
+# The typelib is optional under -Dintrospection=auto: say so when it is skipped, and why.
+if not build_gst
+  introspection_summary = 'no (no GStreamer plugin)'
+elif chtmeta_gir.length() > 0
+  introspection_summary = 'yes (GstCht-1.0 .gir and .typelib)'
+elif get_option('introspection').disabled()
+  introspection_summary = 'no (-Dintrospection=disabled)'
+else
+  introspection_summary = 'no: gobject-introspection-1.0 not found, GstCht-1.0 typelib skipped (install gobject-introspection and libgirepository1.0-dev)'
+endif
+
 summary({
   'GStreamer plugin' : build_gst,
+  'Introspection' : introspection_summary,
   'OpenCV' : opencv_dep.found(),
   'Tests (GoogleTest)' : gtest_dep.found(),
   'Element tests (gstreamer-check)' : gstcheck_dep.found(),

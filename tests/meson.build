@@ -25,6 +25,13 @@ test('core-isolation', find_program('check-core-isolation.sh'),
   args : [meson.project_source_root() / 'core', core_lib.full_path()],
   depends : core_lib, suite : 'core')
 
+# -Dintrospection=auto without gobject-introspection: the configure summary says the typelib is
+# skipped. A second meson configure of the project (plugin only), about 10 s.
+if build_gst
+  test('introspection-summary', find_program('check-introspection-summary.sh'),
+    args : [meson.project_source_root()], suite : 'style', timeout : 120)
+endif
+
 clang_format = find_program('clang-format', required : false)
 if clang_format.found()
   # clang-format runs once per file: on the loaded 2-core machine that can take over a minute.
