@@ -82,6 +82,16 @@ void setRoiParams(GstVideoRegionOfInterestMeta *roi, const cht::TargetReport &r,
         G_TYPE_DOUBLE, r.confidence, "merit", G_TYPE_DOUBLE, r.merit, nullptr);
     if (detectionId)
         gst_structure_set(p, "detection-id", G_TYPE_INT, *detectionId, nullptr);
+
+    // DL Streamer's track id, as gvatrack writes it: a structure "object_id" with a gint "id".
+    // Its Python RegionOfInterest.object_id() and gvametaconvert read this one, not the ROI
+    // meta's id; set in place on a detection that an earlier tracker already gave one.
+    const gint objectId = static_cast<gint>(r.id);
+    if (GstStructure *o = gst_video_region_of_interest_meta_get_param(roi, kObjectIdParamName))
+        gst_structure_set(o, "id", G_TYPE_INT, objectId, nullptr);
+    else
+        gst_video_region_of_interest_meta_add_param(
+            roi, gst_structure_new(kObjectIdParamName, "id", G_TYPE_INT, objectId, nullptr));
 }
 
 } // namespace

@@ -20,6 +20,8 @@ namespace chtgst
 // its own or an upstream detection it tagged: id, state, label, confidence, merit (and, on a
 // tagged detection, detection-id: the ROI meta's id before the tracker set it to the target's).
 inline constexpr const char *kRoiParamName = "colorhisttrack";
+// DL Streamer's parameter structure for a track id (gvatrack's): "object_id" with a gint "id".
+inline constexpr const char *kObjectIdParamName = "object_id";
 
 struct RoiEntry {
     GstVideoRegionOfInterestMeta *meta;

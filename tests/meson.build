@@ -123,6 +123,9 @@ if build_gst and debian_python.found() and is_variable('chttesthelper')
     args : [files('check-metapublish.py'), meson.project_source_root()],
     env : eco_env, depends : [gstcolorhisttrack, chttesthelper], suite : 'pipeline',
     timeout : 300)
+  # DL Streamer's Python reads our ROI meta: object_id() is the track id (gstgva's reading).
+  test('dlstreamer-roi-reader', debian_python, args : files('check-dlstreamer-roi.py'),
+    env : eco_env, depends : gstcolorhisttrack, suite : 'pipeline', timeout : 120)
   if chtmeta_gir.length() > 0
     gi_env = eco_env
     gi_env.set('GI_TYPELIB_PATH', meson.project_build_root() / 'gst')

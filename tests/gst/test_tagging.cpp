@@ -50,6 +50,8 @@ struct Tag {
     double confidence = -1;
     gint detectionId = -1;
     bool tagged = false; // has the "colorhisttrack" parameters
+    gint objectId = 0; // DL Streamer's "object_id" parameter (a gint "id"), 0 when absent
+    int objectIdParams = 0; // how many "object_id" structures the ROI meta has
 };
 
 std::vector<Tag> tagsOf(GstBuffer *buf)
@@ -70,6 +72,15 @@ std::vector<Tag> tagsOf(GstBuffer *buf)
                 t.state = s;
             if (const char *s = gst_structure_get_string(p, "label"))
                 t.label = s;
+        }
+        for (GList *l = e.meta->params; l; l = l->next) {
+            const auto *s = static_cast<const GstStructure *>(l->data);
+            if (gst_structure_has_name(s, "object_id")) {
+                ++t.objectIdParams;
+                // DL Streamer reads it with gst_structure_get_int: a guint would not do.
+                EXPECT_EQ(gst_structure_get_field_type(s, "id"), G_TYPE_INT);
+                gst_structure_get_int(s, "id", &t.objectId);
+            }
         }
         out.push_back(t);
     }
@@ -112,6 +123,8 @@ TEST(Tagging, DetectionCarriesTheTrackAndNoSecondRoiIsAdded)
     EXPECT_GE(tags[0].confidence, 0.0);
     EXPECT_LE(tags[0].confidence, 1.0);
     EXPECT_EQ(tags[0].detectionId, 77);
+    EXPECT_EQ(tags[0].objectId, 1); // what DL Streamer's RegionOfInterest.object_id() reads
+    EXPECT_EQ(tags[0].objectIdParams, 1);
     const GstChtTrackMeta *tm = trackMeta(out, 1);
     ASSERT_NE(tm, nullptr);
     EXPECT_EQ(gst_buffer_get_n_cht_track_metas(out), 1u);
@@ -129,18 +142,24 @@ TEST(Tagging, DetectionCarriesTheTrackAndNoSecondRoiIsAdded)
     EXPECT_EQ(tags[0].state, "tracking");
     EXPECT_EQ(tags[0].label, "pedestrian");
     EXPECT_EQ(tags[0].detectionId, -1);
+    EXPECT_EQ(tags[0].objectId, 1);
+    EXPECT_EQ(tags[0].objectIdParams, 1);
     ASSERT_NE(trackMeta(out, 1), nullptr);
     EXPECT_STREQ(gst_cht_track_meta_get_label(trackMeta(out, 1)), "pedestrian");
     gst_buffer_unref(out);
 
-    // Frame 2, the detector again (a new label, e.g. a better class): tagged, still id 1.
+    // Frame 2, the detector again (a new label, e.g. a better class), behind another tracker
+    // that gave it an object_id already: tagged, still id 1, the object_id set in place.
     in = frameBuffer(gen, 2, PixelFormat::RGB);
-    addDetection(in, gen.truth(0, 2), 5, "runner");
+    gst_video_region_of_interest_meta_add_param(addDetection(in, gen.truth(0, 2), 5, "runner"),
+        gst_structure_new("object_id", "id", G_TYPE_INT, 42, nullptr));
     out = gst_harness_push_and_pull(h, in);
     tags = tagsOf(out);
     ASSERT_EQ(tags.size(), 1u);
     EXPECT_EQ(tags[0].type, kPerson);
     EXPECT_EQ(tags[0].roiId, 1);
+    EXPECT_EQ(tags[0].objectId, 1);
+    EXPECT_EQ(tags[0].objectIdParams, 1);
     EXPECT_EQ(tags[0].detectionId, 5);
     EXPECT_EQ(tags[0].label, "runner");
     EXPECT_STREQ(gst_cht_track_meta_get_label(trackMeta(out, 1)), "runner");
