@@ -16,6 +16,13 @@
  * when present, else `null`, and the state is `null` unless colorhisttrack set it). The
  * format is described by the JSON Schema `docs/metadata-schema.json`.
  *
+ * `format=gva` writes DL Streamer's gvametaconvert/gvametapublish layout instead, so that its
+ * consumers read ours unchanged (`docs/metadata-schema-gva.json`): `resolution` {width, height},
+ * `source` (the `source` property, else the media URI upstream answers), `timestamp` (stream
+ * time, ns) and `objects`, each with x, y, w, h in pixels, `region_id`, `id` (the track id),
+ * `roi_type` and `detection` {bounding_box {x_min, x_max, y_min, y_max} normalised to 0..1,
+ * confidence, label}. Only tracked targets are objects; a frame without any has no `objects`.
+ *
  * `method` chooses where the lines go: `stdout` (the default), `file` (`location`, truncated
  * on start) or `udp` (one datagram per frame to `host`:`port`; a datagram the network cannot
  * take now is dropped and counted in `frames-dropped`). A file or stdout that cannot be
@@ -66,11 +73,15 @@ constexpr GstChtMetaPublishMethod kDefaultMethod = GST_CHT_META_PUBLISH_METHOD_S
 constexpr const char *kDefaultHost = "127.0.0.1";
 constexpr gint kDefaultPort = 0; // not set: method=udp refuses to start without one
 
+constexpr GstChtMetaPublishFormat kDefaultFormat = GST_CHT_META_PUBLISH_FORMAT_COLORHISTTRACK;
+
 struct Settings {
     GstChtMetaPublishMethod method = kDefaultMethod;
     std::string location;
     std::string host = kDefaultHost;
     gint port = kDefaultPort;
+    GstChtMetaPublishFormat format = kDefaultFormat;
+    std::string source; // format=gva's "source"; empty: the URI upstream answers
 };
 
 // One row per setting: install, set and get are generated from this table, with the defaults
@@ -80,7 +91,8 @@ struct SettingRow {
     const char *name;
     const char *nick;
     const char *blurb;
-    std::variant<GstChtMetaPublishMethod Settings::*, std::string Settings::*, gint Settings::*>
+    std::variant<GstChtMetaPublishMethod Settings::*, GstChtMetaPublishFormat Settings::*,
+        std::string Settings::*, gint Settings::*>
         field;
     gint minimum = 0, maximum = 0; // gint fields only
 };
@@ -105,6 +117,17 @@ struct SettingRow {
  *
  * The UDP port of method=udp, 1..65535; 0 is not set and fails the start. Since: 0.1
  */
+/**
+ * GstChtMetaPublish:format:
+ *
+ * The layout of each line: `colorhisttrack` (docs/metadata-schema.json) or `gva`, DL
+ * Streamer's gvametaconvert/gvametapublish JSON (docs/metadata-schema-gva.json). Since: 0.1
+ */
+/**
+ * GstChtMetaPublish:source:
+ *
+ * The `source` field of format=gva; empty: the URI upstream answers to a URI query. Since: 0.1
+ */
 const SettingRow kSettingRows[] = {
     {"method", "Method",
         "Where the JSON lines go: a file (location), stdout, or UDP datagrams (host, port)",
@@ -117,6 +140,15 @@ const SettingRow kSettingRows[] = {
         "UDP port of method=udp, 1..65535; 0 (default) = not set, method=udp then fails to "
         "start",
         &Settings::port, 0, 65535},
+    {"format", "Format",
+        "Layout of each line: colorhisttrack (default; docs/metadata-schema.json) or gva "
+        "(DL Streamer gvametapublish's objects/detection layout; docs/metadata-schema-gva.json)",
+        &Settings::format},
+    {"source", "Source",
+        "The \"source\" of each line in format=gva (gvametaconvert's source, e.g. the media URI); "
+        "empty (default) = the URI that upstream answers (filesrc: file:///...), left out when "
+        "there is none",
+        &Settings::source},
 };
 constexpr guint kSettingCount = G_N_ELEMENTS(kSettingRows);
 
@@ -135,6 +167,9 @@ struct State {
     bool sendFailing = false;
     guint64 frame = 0;
     gint width = 0, height = 0;
+    GstChtMetaPublishFormat format = kDefaultFormat;
+    std::string source; // format=gva: the property, else upstream's URI once known
+    bool sourceKnown = false; // source set, or upstream asked once
 };
 
 } // namespace
@@ -167,6 +202,24 @@ GType gst_cht_meta_publish_method_get_type(void)
     };
     if (g_once_init_enter(&type))
         g_once_init_leave(&type, g_enum_register_static("GstChtMetaPublishMethod", values));
+    return type;
+}
+
+GType gst_cht_meta_publish_format_get_type(void)
+{
+    static GType type = 0;
+    static const GEnumValue values[] = {
+        {GST_CHT_META_PUBLISH_FORMAT_COLORHISTTRACK,
+            "frame, times, size and targets with state (docs/metadata-schema.json)",
+            "colorhisttrack"},
+        {GST_CHT_META_PUBLISH_FORMAT_GVA,
+            "DL Streamer gvametapublish: resolution, timestamp, source, objects with detection "
+            "(docs/metadata-schema-gva.json)",
+            "gva"},
+        {0, nullptr, nullptr},
+    };
+    if (g_once_init_enter(&type))
+        g_once_init_leave(&type, g_enum_register_static("GstChtMetaPublishFormat", values));
     return type;
 }
 
@@ -320,6 +373,112 @@ std::string frameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
     return line;
 }
 
+// One object of format=gva, as gvametaconvert writes a ROI: the box in pixels, region_id (the
+// ROI meta's id), id (the track id, left out when 0 as gvametaconvert does), roi_type and the
+// detection with its box in corners normalised to the frame, confidence and label.
+void appendGvaObject(std::string &out, const Target &t, gint regionId, gint frameW, gint frameH)
+{
+    out += "{\"x\":" + std::to_string(t.x) + ",\"y\":" + std::to_string(t.y)
+        + ",\"w\":" + std::to_string(t.width) + ",\"h\":" + std::to_string(t.height)
+        + ",\"region_id\":" + std::to_string(regionId);
+    if (t.id != 0)
+        out += ",\"id\":" + std::to_string(t.id);
+    if (t.label) {
+        out += ",\"roi_type\":";
+        appendString(out, t.label);
+    }
+    const double w = frameW > 0 ? frameW : NAN, h = frameH > 0 ? frameH : NAN;
+    out += ",\"detection\":{\"bounding_box\":{\"x_min\":";
+    appendDouble(out, t.x / w);
+    out += ",\"x_max\":";
+    appendDouble(out, (t.x + t.width) / w);
+    out += ",\"y_min\":";
+    appendDouble(out, t.y / h);
+    out += ",\"y_max\":";
+    appendDouble(out, (t.y + t.height) / h);
+    out += '}';
+    if (std::isfinite(t.confidence)) {
+        out += ",\"confidence\":";
+        appendDouble(out, t.confidence);
+    }
+    if (t.label) {
+        out += ",\"label\":";
+        appendString(out, t.label);
+    }
+    out += "}}";
+}
+
+// The frame's line in format=gva: gvametaconvert's frame (resolution, source, timestamp = stream
+// time in ns, objects), written for every frame as with its add-empty-results=true; a frame
+// without targets has no "objects", as there. Only tracked targets are objects: a lost one has
+// no box to show (nor a ROI meta). Tracking meta first, else ROI meta, as in the default layout.
+std::string gvaFrameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
+{
+    const GstClockTime pts = GST_BUFFER_PTS(buf);
+    GstClockTime stream = GST_CLOCK_TIME_NONE;
+    if (GST_CLOCK_TIME_IS_VALID(pts) && trans->segment.format == GST_FORMAT_TIME)
+        stream = gst_segment_to_stream_time(&trans->segment, GST_FORMAT_TIME, pts);
+    std::string objects;
+    bool fromTrack = false;
+    gpointer iter = nullptr;
+    while (GstChtTrackMeta *m = gst_buffer_iterate_cht_track_meta(buf, &iter)) {
+        fromTrack = true;
+        if (m->state != GST_CHT_TRACK_STATE_TRACKING)
+            continue;
+        Target t;
+        t.id = m->id;
+        t.label = gst_cht_track_meta_get_label(m);
+        t.x = m->x;
+        t.y = m->y;
+        t.width = m->width;
+        t.height = m->height;
+        t.confidence = m->confidence;
+        if (!objects.empty())
+            objects += ',';
+        appendGvaObject(
+            objects, t, m->roi_id >= 0 ? m->roi_id : static_cast<gint>(m->id), st.width, st.height);
+    }
+    iter = nullptr;
+    GstMeta *meta;
+    while (!fromTrack
+        && (meta = gst_buffer_iterate_meta_filtered(
+                buf, &iter, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
+        auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
+        Target t;
+        t.label = roi->roi_type ? g_quark_to_string(roi->roi_type) : nullptr;
+        t.x = static_cast<gint>(roi->x);
+        t.y = static_cast<gint>(roi->y);
+        t.width = static_cast<gint>(roi->w);
+        t.height = static_cast<gint>(roi->h);
+        // The track id where gvametaconvert reads it (object_id), confidence from ours or a
+        // detector's parameters.
+        gint objectId = 0;
+        if (const GstStructure *o = gst_video_region_of_interest_meta_get_param(roi, "object_id"))
+            if (gst_structure_get_int(o, "id", &objectId) && objectId > 0)
+                t.id = static_cast<guint>(objectId);
+        const GstStructure *ours
+            = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack");
+        const GstStructure *det = gst_video_region_of_interest_meta_get_param(roi, "detection");
+        if (!(ours && gst_structure_get_double(ours, "confidence", &t.confidence)) && det)
+            gst_structure_get_double(det, "confidence", &t.confidence);
+        if (!objects.empty())
+            objects += ',';
+        appendGvaObject(objects, t, roi->id, st.width, st.height);
+    }
+    std::string line = "{\"resolution\":{\"width\":" + std::to_string(st.width)
+        + ",\"height\":" + std::to_string(st.height) + '}';
+    if (!st.source.empty()) {
+        line += ",\"source\":";
+        appendString(line, st.source.c_str());
+    }
+    if (GST_CLOCK_TIME_IS_VALID(stream))
+        line += ",\"timestamp\":" + std::to_string(stream);
+    if (!objects.empty())
+        line += ",\"objects\":[" + objects + ']';
+    line += "}\n";
+    return line;
+}
+
 // Opens (creates, truncates) `path` for writing without ever blocking in open(): a FIFO with no
 // reader fails at once with ENXIO instead of waiting for one (fopen would wait forever, and so
 // would the application's set_state). Writes then block as on any file. Returns nullptr with
@@ -388,6 +547,9 @@ static gboolean gst_cht_meta_publish_start(GstBaseTransform *trans)
     closeOutput(st);
     st = State{};
     st.method = s.method;
+    st.format = s.format;
+    st.source = s.source;
+    st.sourceKnown = !s.source.empty();
     self->priv->published = 0;
     self->priv->dropped = 0;
     const char *call = nullptr;
@@ -491,6 +653,21 @@ static gboolean gst_cht_meta_publish_set_caps(GstBaseTransform *trans, GstCaps *
     self->priv->state.width = GST_VIDEO_INFO_WIDTH(&info);
     self->priv->state.height = GST_VIDEO_INFO_HEIGHT(&info);
     GST_INFO_OBJECT(self, "frames of %dx%d", self->priv->state.width, self->priv->state.height);
+    State &st = self->priv->state;
+    if (st.format == GST_CHT_META_PUBLISH_FORMAT_GVA && !st.sourceKnown) {
+        // The media's URI, as gvametapublish users set it by hand: filesrc, souphttpsrc,
+        // rtspsrc... answer the URI query; a source that does not leaves "source" out.
+        st.sourceKnown = true;
+        GstQuery *query = gst_query_new_uri();
+        gchar *uri = nullptr;
+        if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(trans), query))
+            gst_query_parse_uri(query, &uri);
+        gst_query_unref(query);
+        if (uri)
+            st.source = uri;
+        GST_INFO_OBJECT(self, "format=gva source: %s", uri ? uri : "(none: left out)");
+        g_free(uri);
+    }
     return TRUE;
 }
 
@@ -499,7 +676,9 @@ static GstFlowReturn gst_cht_meta_publish_transform_ip(GstBaseTransform *trans, 
     auto *self = GST_CHT_META_PUBLISH(trans);
     GstChtMetaPublishPrivate *priv = self->priv;
     State &st = priv->state;
-    const std::string line = frameLine(trans, buf, st);
+    const std::string line = st.format == GST_CHT_META_PUBLISH_FORMAT_GVA
+        ? gvaFrameLine(trans, buf, st)
+        : frameLine(trans, buf, st);
     ++st.frame;
     if (st.socket) {
         GError *error = nullptr;
@@ -545,7 +724,7 @@ static void gst_cht_meta_publish_set_property(
     std::visit(
         [&](auto field) {
             using T = std::remove_reference_t<decltype(s.*field)>;
-            if constexpr (std::is_same_v<T, GstChtMetaPublishMethod>) {
+            if constexpr (std::is_enum_v<T>) {
                 s.*field = static_cast<T>(g_value_get_enum(value));
             } else if constexpr (std::is_same_v<T, std::string>) {
                 const char *v = g_value_get_string(value);
@@ -579,7 +758,7 @@ static void gst_cht_meta_publish_get_property(
     std::visit(
         [&](auto field) {
             using T = std::remove_cv_t<std::remove_reference_t<decltype(s.*field)>>;
-            if constexpr (std::is_same_v<T, GstChtMetaPublishMethod>)
+            if constexpr (std::is_enum_v<T>)
                 g_value_set_enum(value, s.*field);
             else if constexpr (std::is_same_v<T, std::string>)
                 g_value_set_string(value, (s.*field).c_str());
@@ -630,6 +809,9 @@ static void gst_cht_meta_publish_class_init(GstChtMetaPublishClass *klass)
                 if constexpr (std::is_same_v<T, GstChtMetaPublishMethod>)
                     return g_param_spec_enum(row.name, row.nick, row.blurb,
                         gst_cht_meta_publish_method_get_type(), defaults.*field, rwReady);
+                else if constexpr (std::is_same_v<T, GstChtMetaPublishFormat>)
+                    return g_param_spec_enum(row.name, row.nick, row.blurb,
+                        gst_cht_meta_publish_format_get_type(), defaults.*field, rwReady);
                 else if constexpr (std::is_same_v<T, std::string>)
                     return g_param_spec_string(
                         row.name, row.nick, row.blurb, (defaults.*field).c_str(), rwReady);
@@ -677,4 +859,6 @@ static void gst_cht_meta_publish_class_init(GstChtMetaPublishClass *klass)
 
     gst_type_mark_as_plugin_api(
         gst_cht_meta_publish_method_get_type(), static_cast<GstPluginAPIFlags>(0));
+    gst_type_mark_as_plugin_api(
+        gst_cht_meta_publish_format_get_type(), static_cast<GstPluginAPIFlags>(0));
 }

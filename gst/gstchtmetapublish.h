@@ -19,6 +19,13 @@ typedef enum {
 
 GType gst_cht_meta_publish_method_get_type(void);
 
+typedef enum {
+    GST_CHT_META_PUBLISH_FORMAT_COLORHISTTRACK = 0,
+    GST_CHT_META_PUBLISH_FORMAT_GVA = 1,
+} GstChtMetaPublishFormat;
+
+GType gst_cht_meta_publish_format_get_type(void);
+
 GST_ELEMENT_REGISTER_DECLARE(chtmetapublish);
 
 G_END_DECLS

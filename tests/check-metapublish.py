@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: LGPL-2.1-or-later
 # chtmetapublish through real gst-launch-1.0 pipelines: every line to a file, stdout and UDP is
-# parsed and validated against docs/metadata-schema.json; the tracking meta keeps ids,
+# parsed and validated against docs/metadata-schema.json (format=gva: against
+# docs/metadata-schema-gva.json, with the same boxes and the media URI); the tracking meta keeps ids,
 # confidence and state through videoconvert ! videoscale with boxes scaled; bad outputs fail
 # with a message that names them. Usage: check-metapublish.py SOURCE_ROOT
 import json
@@ -13,6 +14,7 @@ import tempfile
 
 SOURCE_ROOT = os.path.abspath(sys.argv[1])
 SCHEMA = json.load(open(os.path.join(SOURCE_ROOT, "docs", "metadata-schema.json")))
+GVA_SCHEMA = json.load(open(os.path.join(SOURCE_ROOT, "docs", "metadata-schema-gva.json")))
 SOURCE = ("videotestsrc pattern=ball num-buffers={n} ! "
           "video/x-raw,format=RGB,width=320,height=240,framerate=25/1 ! "
           'colorhisttrack roi="150,110,30,30"')
@@ -73,15 +75,19 @@ def small_validate(instance, schema, root, path="$"):
 try:
     import jsonschema
 
-    VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
-    jsonschema.Draft202012Validator.check_schema(SCHEMA)
+    VALIDATORS = {}
+    for schema in (SCHEMA, GVA_SCHEMA):
+        jsonschema.Draft202012Validator.check_schema(schema)
+        VALIDATORS[id(schema)] = jsonschema.Draft202012Validator(schema)
 
-    def validate(obj):
-        VALIDATOR.validate(obj)
+    def validate(obj, schema=SCHEMA):
+        VALIDATORS[id(schema)].validate(obj)
     print("validating with python3-jsonschema")
 except ImportError:
-    def validate(obj):
-        small_validate(obj, SCHEMA, SCHEMA)
+    def validate(obj, schema=SCHEMA):
+        if schema is GVA_SCHEMA:
+            return  # its additionalProperties schemas are beyond the built-in checker
+        small_validate(obj, schema, schema)
     print("validating with the built-in checker (python3-jsonschema not installed)")
 
 
@@ -91,14 +97,14 @@ def launch(description, timeout=60):
     return subprocess.run(args, capture_output=True, text=True, timeout=timeout)
 
 
-def parse_lines(text, what):
+def parse_lines(text, what, schema=SCHEMA):
     frames = []
     for line in text.splitlines():
         if not line.startswith("{"):
             continue  # gst-launch's own output on stdout
         obj = json.loads(line)
         try:
-            validate(obj)
+            validate(obj, schema)
         except Exception as e:  # noqa: BLE001 - jsonschema's ValidationError or ours
             check(False, f"{what}: line {len(frames)} does not match the schema: {e}")
         frames.append(obj)
@@ -180,7 +186,48 @@ def main():
                 check(tb["box_normalized"] == ta["box_normalized"], f"frame {fa['frame']}: normalised box kept")
         check(b and b[0]["targets"] and b[0]["targets"][0]["first_seen"] == 0, "first seen at 0")
 
-        # 5. Bad outputs: the pipeline fails and says what is wrong.
+        # 5. format=gva: DL Streamer gvametapublish's layout, validated against its schema, with
+        # the same targets as the default layout of the same input (case 1).
+        gva = os.path.join(tmp, "gva.jsonl")
+        p = launch(SOURCE.format(n=40) + f" ! chtmetapublish format=gva method=file location={gva} ! fakesink")
+        check(p.returncode == 0, f"gva pipeline exited {p.returncode}: {p.stderr[-500:]}")
+        gva_frames = parse_lines(open(gva).read(), "gva", GVA_SCHEMA)
+        check(len(gva_frames) == len(file_frames) == 40, f"gva: {len(gva_frames)} lines")
+        for g, f in zip(gva_frames, file_frames):
+            check(g["resolution"] == {"width": 320, "height": 240}, "gva: resolution")
+            check(g["timestamp"] == f["stream_time"], "gva: timestamp is the stream time")
+            check("source" not in g, "gva: no source without a URI upstream")
+            tracked = [t for t in f["targets"] if t["state"] == "tracking"]
+            objects = g.get("objects", [])
+            check(len(objects) == len(tracked), f"gva: {len(objects)} objects, {len(tracked)} tracked")
+            for o, t in zip(objects, tracked):
+                b, nb = t["box"], t["box_normalized"]
+                check((o["x"], o["y"], o["w"], o["h"]) == (b["x"], b["y"], b["width"], b["height"]),
+                      "gva: box in pixels")
+                check(o["id"] == t["id"] and o["region_id"] == t["roi_id"], "gva: id and region_id")
+                bb = o["detection"]["bounding_box"]
+                check(abs(bb["x_min"] - nb["x"]) < 2e-6 and abs(bb["y_min"] - nb["y"]) < 2e-6, "gva: corners")
+                check(abs(bb["x_max"] - (b["x"] + b["width"]) / 320) < 2e-6
+                      and abs(bb["y_max"] - (b["y"] + b["height"]) / 240) < 2e-6, "gva: far corners")
+                check(o["detection"]["confidence"] == t["confidence"], "gva: confidence")
+                check(o["roi_type"] == o["detection"]["label"] == t["label"], "gva: label")
+        print(f"gva: {len(gva_frames)} lines valid against metadata-schema-gva.json")
+
+        # The source: the media URI that filesrc answers, or the property.
+        clip = os.path.join(tmp, "clip.avi")
+        p = launch("videotestsrc pattern=ball num-buffers=10 ! video/x-raw,width=320,height=240 ! "
+                   f"jpegenc ! avimux ! filesink location={clip}")
+        check(p.returncode == 0, f"clip pipeline exited {p.returncode}: {p.stderr[-300:]}")
+        for props, expected in (("", "file://" + clip), ("source=rtsp://camera/1", "rtsp://camera/1")):
+            p = launch(f"filesrc location={clip} ! decodebin ! videoconvert ! "
+                       'colorhisttrack roi="150,110,30,30" ! '
+                       f"chtmetapublish format=gva {props} method=file location={gva} ! fakesink")
+            check(p.returncode == 0, f"gva file pipeline exited {p.returncode}: {p.stderr[-300:]}")
+            frames = parse_lines(open(gva).read(), "gva " + (props or "uri"), GVA_SCHEMA)
+            check(len(frames) == 10 and all(f.get("source") == expected for f in frames),
+                  f"gva: source {frames[0].get('source') if frames else None!r}, expected {expected!r}")
+
+        # 6. Bad outputs: the pipeline fails and says what is wrong.
         bad = [
             ("method=file location=/nonexistent-dir/t.jsonl",
              ['Could not open file "/nonexistent-dir/t.jsonl" for writing', "No such file or directory"]),

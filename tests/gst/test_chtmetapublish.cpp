@@ -148,6 +148,45 @@ TEST(ChtMetaPublish, RoiMetaWhenThereIsNoTrackMeta)
     std::filesystem::remove(path);
 }
 
+TEST(ChtMetaPublish, GvaLayoutExactly)
+{
+    // DL Streamer gvametaconvert's frame: the tracked target only (the lost one has no box to
+    // show), corners normalised, the track id as "id"; no PTS: no timestamp; no targets: no
+    // "objects". ROI meta without tracking meta: the id from DL Streamer's object_id parameter.
+    const std::string path = tempPath("gva.jsonl");
+    GstHarness *h
+        = publisher("chtmetapublish format=gva source=rtsp://cam/1 method=file location=" + path);
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameWithTracks()));
+    gst_buffer_unref(gst_harness_push_and_pull(h, frame(GST_CLOCK_TIME_NONE)));
+    GstBuffer *buf = frame(80 * GST_MSECOND);
+    GstVideoRegionOfInterestMeta *roi
+        = gst_buffer_add_video_region_of_interest_meta(buf, "car", 160, 120, 32, 24);
+    roi->id = 4;
+    gst_video_region_of_interest_meta_add_param(
+        roi, gst_structure_new("object_id", "id", G_TYPE_INT, 9, nullptr));
+    gst_video_region_of_interest_meta_add_param(
+        roi, gst_structure_new("detection", "confidence", G_TYPE_DOUBLE, 0.25, nullptr));
+    gst_buffer_unref(gst_harness_push_and_pull(h, buf));
+    gst_harness_teardown(h);
+    const auto lines = readLines(path);
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0],
+        "{\"resolution\":{\"width\":320,\"height\":240},\"source\":\"rtsp://cam/1\","
+        "\"timestamp\":40000000,\"objects\":[{\"x\":32,\"y\":24,\"w\":64,\"h\":48,"
+        "\"region_id\":3,\"id\":3,\"roi_type\":\"per\\\"son\\\\\",\"detection\":{"
+        "\"bounding_box\":{\"x_min\":0.100000,\"x_max\":0.300000,\"y_min\":0.100000,"
+        "\"y_max\":0.300000},\"confidence\":0.750000,\"label\":\"per\\\"son\\\\\"}}]}");
+    EXPECT_EQ(
+        lines[1], "{\"resolution\":{\"width\":320,\"height\":240},\"source\":\"rtsp://cam/1\"}");
+    EXPECT_EQ(lines[2],
+        "{\"resolution\":{\"width\":320,\"height\":240},\"source\":\"rtsp://cam/1\","
+        "\"timestamp\":80000000,\"objects\":[{\"x\":160,\"y\":120,\"w\":32,\"h\":24,"
+        "\"region_id\":4,\"id\":9,\"roi_type\":\"car\",\"detection\":{\"bounding_box\":{"
+        "\"x_min\":0.500000,\"x_max\":0.600000,\"y_min\":0.500000,\"y_max\":0.600000},"
+        "\"confidence\":0.250000,\"label\":\"car\"}}]}");
+    std::filesystem::remove(path);
+}
+
 TEST(ChtMetaPublish, RunningTimeFollowsTheSegment)
 {
     const std::string path = tempPath("segment.jsonl");
