@@ -16,7 +16,9 @@ pkg = import('pkgconfig')
 pkg.generate(chtmeta_lib,
   name : 'gstreamer-colorhisttrack-meta-1.0',
   description : 'Colour fingerprint and tracking metadata of the colorhisttrack GStreamer plugin',
-  subdirs : 'gstreamer-1.0/colorhisttrack',
+  # Cflags -I${includedir}/gstreamer-1.0, as GStreamer's own libraries: users write
+  # #include <gst/colorhisttrack/gstchttrackmeta.h>, never a bare header name.
+  subdirs : 'gstreamer-1.0',
   requires : ['gstreamer-1.0', 'gstreamer-video-1.0'])
 
 # The parts the elements are glued from (property table, command inbox, drag logic, reporter,
@@ -65,7 +67,8 @@ gstchtoverlay = library('gstchtoverlay', 'gstweightoverlay.cpp', 'overlayplugin.
   gnu_symbol_visibility : 'hidden',
   install : true,
   install_dir : plugins_install_dir)
-install_headers(chtmeta_headers, 'chtcommand.h', subdir : 'gstreamer-1.0/colorhisttrack')
+chtmeta_include_subdir = 'gstreamer-1.0' / 'gst' / 'colorhisttrack'
+install_headers(chtmeta_headers, 'chtcommand.h', subdir : chtmeta_include_subdir)
 
 # GObject introspection of the meta library (GstCht-1.0), so Python and other bindings read
 # both metas: `gi.require_version("GstCht", "1.0")`.
@@ -80,12 +83,12 @@ if gir_dep.found()
     identifier_prefix : 'GstCht',
     symbol_prefix : ['gst_cht', 'gst'],
     includes : ['Gst-1.0'],
-    header : 'gstreamer-1.0/colorhisttrack/gstchttrackmeta.h',
+    header : 'gst/colorhisttrack/gstchttrackmeta.h',
     export_packages : 'gstreamer-colorhisttrack-meta-1.0',
     dependencies : [gst_dep, gstvideo_dep],
     # The scanner's dumper calls the *_get_type functions; meta API types need gst_init first
     # (as GStreamer's own libraries do it).
-    extra_args : ['--quiet', '--c-include=gstreamer-1.0/colorhisttrack/gstchtfingerprintmeta.h',
+    extra_args : ['--quiet', '--c-include=gst/colorhisttrack/gstchtfingerprintmeta.h',
                   '--add-init-section=extern void gst_init(gint*,gchar**);' +
                   'g_setenv("GST_REGISTRY_DISABLE", "yes", TRUE); gst_init(NULL,NULL);'],
     fatal_warnings : true,

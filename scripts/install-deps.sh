@@ -13,7 +13,7 @@ packages=(
   gstreamer1.0-plugins-ugly gstreamer1.0-libav python3-matplotlib
   python3-gi python3-gst-1.0 gir1.2-gstreamer-1.0 gir1.2-gst-plugins-base-1.0 gir1.2-gst-rtsp-server-1.0
   gobject-introspection libgirepository1.0-dev python3-jsonschema
-  debhelper fakeroot dpkg-dev
+  debhelper fakeroot dpkg-dev lintian
   nodejs
   # The proof tools (scripts/fuzz.sh, valgrind.sh, soak.sh; docs/testing.md): clang with
   # libFuzzer and the sanitizer runtimes, valgrind with GLib's suppressions, plots of the soak.
