@@ -94,6 +94,23 @@ void setRoiParams(GstVideoRegionOfInterestMeta *roi, const cht::TargetReport &r,
             roi, gst_structure_new(kObjectIdParamName, "id", G_TYPE_INT, objectId, nullptr));
 }
 
+// DL Streamer's "detection" parameters on the tracker's own ROI meta, as gvadetect writes them:
+// the corners normalised to the frame and the confidence. gvametaconvert (gvametapublish) writes
+// a ROI's detection.bounding_box only from them, and gstgva's RegionOfInterest.confidence()
+// reads them. A tagged detection keeps the detector's own.
+void addDetectionParams(
+    GstVideoRegionOfInterestMeta *roi, const cht::TargetReport &r, const FrameTimes &t)
+{
+    if (t.width <= 0 || t.height <= 0)
+        return;
+    const double w = t.width, h = t.height;
+    gst_video_region_of_interest_meta_add_param(roi,
+        gst_structure_new("detection", "x_min", G_TYPE_DOUBLE, r.box.x / w, "x_max", G_TYPE_DOUBLE,
+            (r.box.x + r.box.width) / w, "y_min", G_TYPE_DOUBLE, r.box.y / h, "y_max",
+            G_TYPE_DOUBLE, (r.box.y + r.box.height) / h, "confidence", G_TYPE_DOUBLE, r.confidence,
+            nullptr));
+}
+
 } // namespace
 
 Outbox::~Outbox()
@@ -191,6 +208,7 @@ void Reporter::report(GstObject *source, GstBuffer *buffer, const FrameTimes &ti
                 static_cast<guint>(r.box.width), static_cast<guint>(r.box.height));
             roi->id = static_cast<gint>(r.id);
             setRoiParams(roi, r, targetLabel, nullptr);
+            addDetectionParams(roi, r, times);
         }
         if (settings.fingerprintMeta && model) {
             const cht::ColorModel *m = model(r.id);

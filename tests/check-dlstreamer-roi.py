@@ -4,8 +4,10 @@
 # RegionOfInterest: the meta found with gst_buffer_iterate_meta_filtered on
 # GstVideoRegionOfInterestMetaAPI, its params list walked as C structures, object_id() = the gint
 # "id" of the structure named "object_id", tensors() = every other structure, region_id() = the
-# meta's id) and checks that every tracked target's object id is its track id. Written from that
-# documented API with ctypes and python3-gi; DL Streamer itself is not needed.
+# meta's id, detection() = the structure named "detection" with the normalised corners and the
+# confidence) and checks that every tracked target's object id is its track id and its detection
+# tensor its box. Written from that documented API with ctypes and python3-gi; DL Streamer itself
+# is not needed.
 # Usage: check-dlstreamer-roi.py
 import ctypes
 import sys
@@ -47,6 +49,8 @@ libgst.gst_structure_get_field_type.restype = ctypes.c_size_t
 libgst.gst_structure_get_field_type.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
 libgst.gst_structure_get_int.restype = ctypes.c_int
 libgst.gst_structure_get_int.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]
+libgst.gst_structure_get_double.restype = ctypes.c_int
+libgst.gst_structure_get_double.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.POINTER(ctypes.c_double)]
 
 
 def structures(roi):
@@ -64,6 +68,20 @@ def object_id(roi):
                 return None  # Tensor.__getitem__ would not give an int
             value = ctypes.c_int()
             return value.value if libgst.gst_structure_get_int(s, b"id", ctypes.byref(value)) else None
+    return None
+
+
+def detection(roi):
+    """RegionOfInterest.detection(): the structure named "detection", its doubles as a dict."""
+    for s in structures(roi):
+        if libgst.gst_structure_has_name(s, b"detection"):
+            out = {}
+            for key in ("x_min", "x_max", "y_min", "y_max", "confidence"):
+                value = ctypes.c_double()
+                if (libgst.gst_structure_get_field_type(s, key.encode()) == hash(GObject.TYPE_DOUBLE)
+                        and libgst.gst_structure_get_double(s, key.encode(), ctypes.byref(value))):
+                    out[key] = value.value
+            return out
     return None
 
 
@@ -106,7 +124,8 @@ failures = []
 def probe(pad, info):
     frame = []
     for roi in regions(info.get_buffer()):
-        frame.append((roi.id, object_id(roi), tensor_names(roi), GLib.quark_to_string(roi.roi_type)))
+        frame.append((roi.id, object_id(roi), tensor_names(roi), GLib.quark_to_string(roi.roi_type),
+                      (roi.x, roi.y, roi.w, roi.h), detection(roi)))
     seen.append(frame)
     return Gst.PadProbeReturn.OK
 
@@ -122,11 +141,16 @@ if len(seen) != FRAMES:
     failures.append(f"{len(seen)} buffers, expected {FRAMES}")
 read = 0
 for n, frame in enumerate(seen):
-    for region_id, oid, tensors, roi_type in frame:
+    for region_id, oid, tensors, roi_type, (x, y, w, h), det in frame:
         read += 1
+        # RegionOfInterest.normalized_rect() and confidence() read the detection tensor.
+        want = {"x_min": x / 320, "x_max": (x + w) / 320, "y_min": y / 240, "y_max": (y + h) / 240}
+        if not det or any(abs(det.get(k, -1) - v) > 1e-9 for k, v in want.items()) \
+                or not 0 <= det.get("confidence", -1) <= 1:
+            failures.append(f"frame {n}: detection tensor {det}, box {x},{y} {w}x{h}")
         if oid != region_id:
             failures.append(f"frame {n}: object_id() = {oid}, region_id() = {region_id}")
-        if "colorhisttrack" not in tensors:
+        if "colorhisttrack" not in tensors or "detection" not in tensors:
             failures.append(f"frame {n}: no colorhisttrack parameters among {tensors}")
         if roi_type != "object":
             failures.append(f"frame {n}: label {roi_type}")

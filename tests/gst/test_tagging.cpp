@@ -52,6 +52,8 @@ struct Tag {
     bool tagged = false; // has the "colorhisttrack" parameters
     gint objectId = 0; // DL Streamer's "object_id" parameter (a gint "id"), 0 when absent
     int objectIdParams = 0; // how many "object_id" structures the ROI meta has
+    double xMin = -1; // x_min of DL Streamer's "detection" parameters, -1 when absent
+    int detectionParams = 0; // how many "detection" structures the ROI meta has
 };
 
 std::vector<Tag> tagsOf(GstBuffer *buf)
@@ -80,6 +82,10 @@ std::vector<Tag> tagsOf(GstBuffer *buf)
                 // DL Streamer reads it with gst_structure_get_int: a guint would not do.
                 EXPECT_EQ(gst_structure_get_field_type(s, "id"), G_TYPE_INT);
                 gst_structure_get_int(s, "id", &t.objectId);
+            }
+            if (gst_structure_has_name(s, "detection")) {
+                ++t.detectionParams;
+                gst_structure_get_double(s, "x_min", &t.xMin);
             }
         }
         out.push_back(t);
@@ -125,6 +131,8 @@ TEST(Tagging, DetectionCarriesTheTrackAndNoSecondRoiIsAdded)
     EXPECT_EQ(tags[0].detectionId, 77);
     EXPECT_EQ(tags[0].objectId, 1); // what DL Streamer's RegionOfInterest.object_id() reads
     EXPECT_EQ(tags[0].objectIdParams, 1);
+    EXPECT_EQ(tags[0].detectionParams, 1); // the detector's own, not a second one
+    EXPECT_EQ(tags[0].xMin, -1.0);
     const GstChtTrackMeta *tm = trackMeta(out, 1);
     ASSERT_NE(tm, nullptr);
     EXPECT_EQ(gst_buffer_get_n_cht_track_metas(out), 1u);
@@ -144,6 +152,9 @@ TEST(Tagging, DetectionCarriesTheTrackAndNoSecondRoiIsAdded)
     EXPECT_EQ(tags[0].detectionId, -1);
     EXPECT_EQ(tags[0].objectId, 1);
     EXPECT_EQ(tags[0].objectIdParams, 1);
+    // The tracker's own ROI meta has DL Streamer's detection parameters, corners normalised.
+    EXPECT_EQ(tags[0].detectionParams, 1);
+    EXPECT_DOUBLE_EQ(tags[0].xMin, tags[0].box.x / 320.0);
     ASSERT_NE(trackMeta(out, 1), nullptr);
     EXPECT_STREQ(gst_cht_track_meta_get_label(trackMeta(out, 1)), "pedestrian");
     gst_buffer_unref(out);
