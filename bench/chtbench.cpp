@@ -367,51 +367,11 @@ std::vector<Sequence> generatedSequences(int frames, bool few, std::string *erro
                 s.targets[1].x0 = s.width - s.targets[0].x0 - s.targets[0].width;
                 s.targets[1].vx = -s.targets[0].vx;
             }},
-        // Leaving and coming back (issue 19): the target swings out of the right edge (about
-        // 13 frames wholly outside, more partly) and back, while a look-alike of the same
-        // colours stands still in the top left corner. Honest: no box while it is out, none
-        // on the look-alike, the box back on the target when it returns.
-        {"gen-leave",
-            [](auto &s) {
-                cht::synth::TargetSpec &t = s.targets[0];
-                t.width = 40;
-                t.height = 60;
-                t.x0 = 200;
-                t.y0 = 110;
-                t.vx = t.vy = 0;
-                t.wobbleX = 170;
-                t.wobbleY = 0;
-                t.wobblePeriod = 120;
-                t.bounce = false;
-                cht::synth::TargetSpec look = t;
-                look.x0 = 40;
-                look.y0 = 20;
-                look.wobbleX = 0;
-                look.bounce = true;
-                s.targets.push_back(look);
-            }},
-        // Hidden while a look-alike passes over its place: the target (moving right at 1 px a
-        // frame) vanishes for 20 frames, and during them a look-alike crosses where it was,
-        // right to left at 4 px a frame.
-        {"gen-hide",
-            [](auto &s) {
-                cht::synth::TargetSpec &t = s.targets[0];
-                t.width = 40;
-                t.height = 60;
-                t.x0 = 100;
-                t.y0 = 110;
-                t.vx = 1;
-                t.vy = 0;
-                t.wobbleX = t.wobbleY = 0;
-                t.occludedFrom = 40;
-                t.occludedTo = 60;
-                cht::synth::TargetSpec look = t;
-                look.occludedFrom = look.occludedTo = -1;
-                look.x0 = 360;
-                look.vx = -4;
-                look.bounce = false;
-                s.targets.push_back(look);
-            }},
+        // The long-term scenes (issue 19; core/synth/synth.h): the target leaves the frame
+        // and comes back while a look-alike stands inside it, or hides while a look-alike
+        // crosses its place. Honest: no box while it is out or hidden, none on the look-alike.
+        {"gen-leave", cht::synth::makeLeaveAndReturn},
+        {"gen-hide", cht::synth::makeHiddenLookalike},
     };
     std::vector<Sequence> out;
     std::uint32_t seed = 100;

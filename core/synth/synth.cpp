@@ -60,6 +60,46 @@ constexpr Rgb8 kTargetPalettes[][3] = {
 
 } // namespace
 
+void makeLeaveAndReturn(SequenceSpec &spec)
+{
+    TargetSpec &t = spec.targets[0];
+    t.width = 40;
+    t.height = 60;
+    t.x0 = 200;
+    t.y0 = 110;
+    t.vx = t.vy = 0;
+    t.wobbleX = 170;
+    t.wobbleY = 0;
+    t.wobblePeriod = 120;
+    t.bounce = false;
+    TargetSpec look = t;
+    look.x0 = 40;
+    look.y0 = 20;
+    look.wobbleX = 0;
+    look.bounce = true;
+    spec.targets.push_back(look);
+}
+
+void makeHiddenLookalike(SequenceSpec &spec)
+{
+    TargetSpec &t = spec.targets[0];
+    t.width = 40;
+    t.height = 60;
+    t.x0 = 100;
+    t.y0 = 110;
+    t.vx = 1;
+    t.vy = 0;
+    t.wobbleX = t.wobbleY = 0;
+    t.occludedFrom = 40;
+    t.occludedTo = 60;
+    TargetSpec look = t;
+    look.occludedFrom = look.occludedTo = -1;
+    look.x0 = 360;
+    look.vx = -4;
+    look.bounce = false;
+    spec.targets.push_back(look);
+}
+
 SequenceSpec defaultScene(int width, int height, int frames, int count, std::uint32_t seed)
 {
     SequenceSpec spec;

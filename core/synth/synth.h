@@ -53,6 +53,16 @@ struct SequenceSpec {
 // A scene with `count` targets of different colours spread over the frame.
 SequenceSpec defaultScene(int width, int height, int frames, int count, std::uint32_t seed);
 
+// The long-term scenes (the benchmark's gen-leave and gen-hide), made of a one-target
+// defaultScene of 360x288 and 120 frames: its target becomes 40x60 and a look-alike of the
+// same colours is added as target 1.
+// Leaving and coming back: the target swings out of the right edge (about 13 frames wholly
+// outside) and back, while the look-alike stands still in the top left corner.
+void makeLeaveAndReturn(SequenceSpec &spec);
+// Hidden while a look-alike passes: the target, moving right at 1 px a frame, vanishes for
+// frames 40-59, and during them the look-alike crosses its place right to left at 4 px a frame.
+void makeHiddenLookalike(SequenceSpec &spec);
+
 class SequenceGenerator
 {
 public:

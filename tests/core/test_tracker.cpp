@@ -275,22 +275,7 @@ TEST(Tracker, LocalSearchWidensAfterAnUnsureFrame)
 TEST(Tracker, ATargetThatLeftThroughTheBorderComesBackThroughIt)
 {
     synth::SequenceSpec s = synth::defaultScene(360, 288, 120, 1, 107);
-    synth::TargetSpec &t = s.targets[0];
-    t.width = 40;
-    t.height = 60;
-    t.x0 = 200;
-    t.y0 = 110;
-    t.vx = t.vy = 0;
-    t.wobbleX = 170;
-    t.wobbleY = 0;
-    t.wobblePeriod = 120;
-    t.bounce = false;
-    synth::TargetSpec look = t;
-    look.x0 = 40;
-    look.y0 = 20;
-    look.wobbleX = 0;
-    look.bounce = true;
-    s.targets.push_back(look);
+    synth::makeLeaveAndReturn(s);
     synth::SequenceGenerator gen(s);
     for (const double exit : {0.0, 0.25}) {
         TrackerParams p;
