@@ -779,6 +779,9 @@ bool accuracySet(
             std::printf("\n");
         }
     }
+    // Nothing of a table may wait in stdio's buffer: a process forked later (GStreamer's
+    // helpers) would write it a second time.
+    std::fflush(stdout);
     // Time ratios of ours to CSRT and MOSSE on each path (pooled medians, same run).
     for (const auto &p : opt.paths) {
         const Json *pj = summary.find(p);

@@ -199,6 +199,9 @@ def speed_plots(d, out, written):
     save(fig, os.path.join(out, "bench-speed-radius.png"), written)
 
 
+LONG_TERM_SCENES = ("gen-leave", "gen-hide")
+
+
 def goals(d):
     """The goals of issues 10 and 11 checked against this run (ours = the tracker "cht")."""
     ours = "cht" if "cht" in d["trackers"] else next((t for t in d["trackers"] if is_ours(d, t)),
@@ -237,6 +240,15 @@ def goals(d):
                 q <= 2)
         if name != "otb":
             row(f"{name}, rgb: mean AUC ≥ 0.85", f3(o["auc"]), o["auc"] >= 0.85)
+            # Issue 10's goal was set on the six paper-like scenes; the long-term scenes
+            # (gen-leave, gen-hide) came later and are issue 19's.
+            six = [q["results"]["rgb"][ours]["auc"] for q in s["sequences"]
+                   if q["name"] not in LONG_TERM_SCENES
+                   and ours in q.get("results", {}).get("rgb", {})]
+            if six and len(six) < len(s["sequences"]):
+                m = sum(six) / len(six)
+                row(f"{name}, rgb: mean AUC ≥ 0.85 over the {len(six)} scenes of issue 10 "
+                    "(without gen-leave, gen-hide)", f3(m), m >= 0.85)
         if o.get("hidden_frames"):
             share = o["boxes_while_hidden"] / o["hidden_frames"]
             row(f"{name}, rgb: ≤ 10 % of invisible-target frames with a box",
