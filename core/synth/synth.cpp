@@ -60,19 +60,31 @@ constexpr Rgb8 kTargetPalettes[][3] = {
 
 } // namespace
 
-void makeLeaveAndReturn(SequenceSpec &spec)
+namespace
+{
+// The long-term scenes' target: 40x60 at height 110, moving only along x, no wobble; returns
+// it for the scene's own motion.
+TargetSpec &longTermTarget(SequenceSpec &spec, double x0, double vx)
 {
     TargetSpec &t = spec.targets[0];
     t.width = 40;
     t.height = 60;
-    t.x0 = 200;
+    t.x0 = x0;
     t.y0 = 110;
-    t.vx = t.vy = 0;
+    t.vx = vx;
+    t.vy = 0;
+    t.wobbleX = t.wobbleY = 0;
+    return t;
+}
+} // namespace
+
+void makeLeaveAndReturn(SequenceSpec &spec)
+{
+    TargetSpec &t = longTermTarget(spec, 200, 0);
     t.wobbleX = 170;
-    t.wobbleY = 0;
     t.wobblePeriod = 120;
     t.bounce = false;
-    TargetSpec look = t;
+    TargetSpec look = t; // the same colours, standing still in the top left corner
     look.x0 = 40;
     look.y0 = 20;
     look.wobbleX = 0;
@@ -82,17 +94,10 @@ void makeLeaveAndReturn(SequenceSpec &spec)
 
 void makeHiddenLookalike(SequenceSpec &spec)
 {
-    TargetSpec &t = spec.targets[0];
-    t.width = 40;
-    t.height = 60;
-    t.x0 = 100;
-    t.y0 = 110;
-    t.vx = 1;
-    t.vy = 0;
-    t.wobbleX = t.wobbleY = 0;
+    TargetSpec &t = longTermTarget(spec, 100, 1);
     t.occludedFrom = 40;
     t.occludedTo = 60;
-    TargetSpec look = t;
+    TargetSpec look = t; // the same colours, crossing right to left, never hidden
     look.occludedFrom = look.occludedTo = -1;
     look.x0 = 360;
     look.vx = -4;
