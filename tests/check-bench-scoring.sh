@@ -13,17 +13,14 @@ bench=$1
 out=$2
 rm -rf "$out"
 mkdir -p "$out/tiny/img"
-/usr/bin/python3 - "$out/tiny" <<'PY'
-import struct, sys, zlib
+/usr/bin/python3 - "$out/tiny" "$(dirname "$0")" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[2])
+from tinypng import write_png
 root = sys.argv[1]
 W, H, S = 96, 72, 16
 def png(path, pixels):
-    raw = b"".join(b"\0" + bytes(row) for row in pixels)
-    def chunk(t, d):
-        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    data = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", W, H, 8, 2, 0, 0, 0))
-    data += chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b"")
-    open(path, "wb").write(data)
+    write_png(path, W, H, pixels)
 t1, t2 = [], []
 for n in range(8):
     x, y = 10 + 4 * n, 8 + 3 * n
