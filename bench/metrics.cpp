@@ -220,9 +220,13 @@ std::optional<MotTruth> parseMotTruth(const std::string &text, std::string *erro
                 c = ' ';
         std::istringstream f(line);
         double frame = 0, id = 0, x = 0, y = 0, w = 0, h = 0, conf = 1;
-        if (!(f >> frame >> id >> x >> y >> w >> h) || frame < 1 || frame > 1e7 || w <= 0
-            || h <= 0) {
-            *error = "line " + std::to_string(lineNo) + ": not frame,id,x,y,w,h,...";
+        // Frames and ids count from 1 (0 stands for "nobody" in the scores); a million frames
+        // bounds what one malformed line can make the table allocate.
+        if (!(f >> frame >> id >> x >> y >> w >> h) || !(frame >= 1 && frame <= 1e6)
+            || !(id >= 1 && id <= 1e9) || !(w > 0 && h > 0) || !std::isfinite(x)
+            || !std::isfinite(y) || !std::isfinite(w) || !std::isfinite(h)) {
+            *error = "line " + std::to_string(lineNo)
+                + ": not frame,id,x,y,w,h,... (frame 1..1e6, id >= 1, w and h > 0)";
             return std::nullopt;
         }
         f >> conf;

@@ -119,6 +119,10 @@ TEST(Metrics, MotTruthIsPerFrameAndZeroBased)
     EXPECT_TRUE((*t)[1].empty());
     ASSERT_EQ((*t)[2].size(), 1u); // the conf-0 line is an ignored region
     EXPECT_FALSE(parseMotTruth("1,2,3\n", &error));
+    EXPECT_FALSE(parseMotTruth("0,1,1,1,2,2,1\n", &error)); // frames count from 1
+    EXPECT_FALSE(parseMotTruth("1,0,1,1,2,2,1\n", &error)); // ids too
+    EXPECT_FALSE(parseMotTruth("99999999,1,1,1,2,2,1\n", &error)); // would allocate 1e8 frames
+    EXPECT_FALSE(parseMotTruth("1,1,nan,1,2,2,1\n", &error));
     EXPECT_FALSE(parseMotTruth("", &error));
 }
 
