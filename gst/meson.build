@@ -1,16 +1,20 @@
 # SPDX-License-Identifier: LGPL-2.1-or-later
-# The GStreamer plugin: links the core through core_dep plus the gst dependencies.
-# The fingerprint and tracking metas and the colorhisttrack-command event live in a small shared
-# library of their own so that applications can use them (a plugin module cannot be linked
-# against). The command event is not part of the introspected API (GstCht-1.0).
-chtmeta_sources = files('gstchtfingerprintmeta.cpp', 'gstchttrackmeta.cpp')
-chtmeta_headers = files('gstchtfingerprintmeta.h', 'gstchttrackmeta.h')
-chtmeta_lib = library('gstcolorhisttrackmeta-1.0', chtmeta_sources, 'chtcommand.cpp',
+# The GStreamer side, one folder per piece (docs/layout in README.md):
+#   meta/            the installed meta library: fingerprint and tracking metas, command event
+#   common/          parts more than one element uses: frame views, ROI walker, serial line
+#   colorhisttrack/  the tracker element and its parts (property table, inbox, drag, reporter)
+#   tileservo/, metapublish/, mavlinkcamera/ (with the MAVLink library), weightoverlay/
+# Dependencies run one way: meta <- common <- element parts <- element <- plugin module. The
+# installed outputs (meta library, typelib, the two plugin modules) are declared here, so that
+# they land in build/gst (GST_PLUGIN_PATH=build/gst, GI_TYPELIB_PATH=build/gst).
+subdir('meta')
+chtmeta_lib = library('gstcolorhisttrackmeta-1.0', chtmeta_sources, chtmeta_command_sources,
   dependencies : [gst_dep, gstvideo_dep],
+  include_directories : chtmeta_inc,
   version : meson.project_version(),
   install : true)
 chtmeta_dep = declare_dependency(link_with : chtmeta_lib,
-  include_directories : include_directories('.'),
+  include_directories : chtmeta_inc,
   dependencies : [gst_dep, gstvideo_dep])
 pkg = import('pkgconfig')
 pkg.generate(chtmeta_lib,
@@ -21,59 +25,38 @@ pkg.generate(chtmeta_lib,
   subdirs : 'gstreamer-1.0',
   requires : ['gstreamer-1.0', 'gstreamer-video-1.0'])
 
-# The parts the elements are glued from (property table, command inbox, drag logic, reporter,
-# ROI-meta walker, frame views): a static library that the unit tests link without a harness.
-chtparts_lib = static_library('chtparts',
-  'chtdrag.cpp', 'chtinbox.cpp', 'chtproperties.cpp', 'chtreporter.cpp', 'chtroiwalk.cpp',
-  'videoview.cpp', 'chtlive.cpp',
-  dependencies : [core_dep, chtmeta_dep, gst_dep, gstbase_dep, gstvideo_dep],
-  gnu_symbol_visibility : 'hidden',
-  pic : true)
-chtparts_dep = declare_dependency(link_with : chtparts_lib,
-  include_directories : include_directories('.'),
-  dependencies : [core_dep, chtmeta_dep, gst_dep, gstbase_dep, gstvideo_dep])
+subdir('common')
+subdir('colorhisttrack')
+subdir('tileservo')
+subdir('metapublish')
+subdir('mavlinkcamera')
+subdir('weightoverlay')
 
 gio_dep = dependency('gio-2.0')
-# Two plugin modules: colorhisttrack (colorhisttrack, tileservo, chtmetapublish) needs no OpenCV
-# at run time; chtoverlay (weightoverlay) draws with OpenCV.
-
-# The MAVLink 2 framing and messages, and the camera's state machines (track command, ground
-# stations, status schedule), without GStreamer, so that they have plain unit tests and a
-# fuzz target.
-# SHA-256 for message signing comes from GLib's GChecksum.
-glib_dep = dependency('glib-2.0')
-chtmavlink_lib = static_library('chtmavlink', 'chtmavlink.cpp', 'chtmavlinkcamera.cpp',
-  dependencies : [glib_dep],
-  pic : true)
-chtmavlink_dep = declare_dependency(link_with : chtmavlink_lib, dependencies : [glib_dep],
-  include_directories : include_directories('.'))
-
-plugin_sources = files(
-  'gstchtmetapublish.cpp',
-  'gstcolorhisttrack.cpp',
-  'chtserial.cpp',
-  'gstmavlinkcamera.cpp',
-  'gsttileservo.cpp',
-  'plugin.cpp',
-)
+# Two plugin modules: colorhisttrack (colorhisttrack, tileservo, mavlinkcamera, chtmetapublish;
+# plugin.cpp) needs no OpenCV at run time; chtoverlay (weightoverlay) draws with OpenCV.
+plugin_sources = [files('plugin.cpp'), colorhisttrack_sources, tileservo_sources,
+  metapublish_sources, mavlinkcamera_sources]
 plugin_cpp_args = [
   '-DPACKAGE_VERSION="@0@"'.format(meson.project_version()),
   '-DPACKAGE="colorhisttrack"',
 ]
 gstcolorhisttrack = library('gstcolorhisttrack', plugin_sources,
   cpp_args : plugin_cpp_args,
+  include_directories : [tileservo_inc, metapublish_inc],
   dependencies : [chtparts_dep, chtmavlink_dep, gst_dep, gstbase_dep, gstvideo_dep, gio_dep],
   gnu_symbol_visibility : 'hidden',
   install : true,
   install_dir : plugins_install_dir)
-gstchtoverlay = library('gstchtoverlay', 'gstweightoverlay.cpp', 'overlayplugin.cpp',
+# The overlay needs only the common parts (roisOf, the frame views), not colorhisttrack's.
+gstchtoverlay = library('gstchtoverlay', weightoverlay_sources,
   cpp_args : plugin_cpp_args,
-  dependencies : [chtparts_dep, gst_dep, gstbase_dep, gstvideo_dep, opencv_dep],
+  dependencies : [chtcommon_dep, gst_dep, gstbase_dep, gstvideo_dep, opencv_dep],
   gnu_symbol_visibility : 'hidden',
   install : true,
   install_dir : plugins_install_dir)
 chtmeta_include_subdir = 'gstreamer-1.0' / 'gst' / 'colorhisttrack'
-install_headers(chtmeta_headers, 'chtcommand.h', subdir : chtmeta_include_subdir)
+install_headers(chtmeta_headers, chtmeta_command_headers, subdir : chtmeta_include_subdir)
 
 # GObject introspection of the meta library (GstCht-1.0), so Python and other bindings read
 # both metas: `gi.require_version("GstCht", "1.0")`.

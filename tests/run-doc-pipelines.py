@@ -40,15 +40,17 @@ def launch_lines():
                 line = line.strip()
                 if line.startswith("gst-launch-1.0"):
                     yield os.path.relpath(path, SOURCE_ROOT), line
+    # The element doc blocks, in each element's folder under gst/.
     gst_dir = os.path.join(SOURCE_ROOT, "gst")
-    for name in sorted(os.listdir(gst_dir)):
-        if name.endswith(".cpp"):
-            text = open(os.path.join(gst_dir, name), encoding="utf-8").read()
-            for block in re.findall(r"\|\[\n(.*?)\]\|", text, re.S):
-                # The formatter wraps long comment lines at spaces: join them again.
-                line = " ".join(part.strip(" *") for part in block.splitlines()).strip()
-                if line.startswith("gst-launch-1.0"):
-                    yield "gst/" + name, line
+    sources = sorted(os.path.relpath(os.path.join(d, f), gst_dir)
+                     for d, _, files in os.walk(gst_dir) for f in files if f.endswith(".cpp"))
+    for name in sources:
+        text = open(os.path.join(gst_dir, name), encoding="utf-8").read()
+        for block in re.findall(r"\|\[\n(.*?)\]\|", text, re.S):
+            # The formatter wraps long comment lines at spaces: join them again.
+            line = " ".join(part.strip(" *") for part in block.splitlines()).strip()
+            if line.startswith("gst-launch-1.0"):
+                yield "gst/" + name, line
 
 
 DEMO_CLIP = os.path.join("out", "demo", "input.avi")

@@ -14,6 +14,8 @@ pipeline_env.set('GST_DEBUG', '*:2')
 util_dep = cpp.find_library('util')
 gst_test_deps = [synth_dep, gtest_dep, gst_dep, gstvideo_dep, gstcheck_dep, chtmeta_dep, util_dep,
   gio_dep, chtparts_dep]
+# The element headers the tests name enum values from (never their code: that is the plugin's).
+gst_test_inc = [tileservo_inc, metapublish_inc, weightoverlay_inc]
 
 harness_tests = {
   'colorhisttrack' : 'test_colorhisttrack.cpp',
@@ -29,7 +31,8 @@ harness_tests = {
   'procsize' : 'test_procsize.cpp',
 }
 foreach name, src : harness_tests
-  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps)
+  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps,
+    include_directories : gst_test_inc)
   # One registry file per test: tests run in parallel and must not rewrite each other's.
   env = harness_env
   env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
@@ -45,7 +48,8 @@ pipeline_tests = {
   'live' : 'test_live.cpp',
 }
 foreach name, src : pipeline_tests
-  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps + [gstapp_dep])
+  exe = executable('test-gst-' + name, src, dependencies : gst_test_deps + [gstapp_dep],
+    include_directories : gst_test_inc)
   env = pipeline_env
   env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
   test('gst-' + name, exe, env : env, suite : 'pipeline', timeout : 600,
@@ -80,8 +84,7 @@ subdir('helper')
 # mavlinkcamera: a ground station on loopback UDP and a flight controller on a pty, speaking
 # through the protocol library (the node-mavlink test in tests/mavlink is the independent one).
 mavlinkcamera_test = executable('test-gst-mavlinkcamera', 'test_mavlinkcamera.cpp',
-  meson.project_source_root() / 'gst' / 'chtserial.cpp',
-  dependencies : gst_test_deps + [chtmavlink_dep])
+  dependencies : gst_test_deps + [chtmavlink_dep], include_directories : gst_test_inc)
 mavlinkcamera_env = harness_env
 mavlinkcamera_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-mavlinkcamera.bin')
 test('gst-mavlinkcamera', mavlinkcamera_test, env : mavlinkcamera_env, suite : 'gst',

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
-// colorhisttrack's parts on their own, without a harness: the property table, the command
-// inbox, the drag logic, the reporter and the shared ROI-meta walker.
+// colorhisttrack's parts on their own, without a harness: the command inbox, the drag logic,
+// the reporter and the shared ROI-meta walker; and every element's property table, read
+// through the elements themselves (the test links no copy of a table: one registration of
+// each enum type per process, the plugin's).
 #include <gst/base/gstbasetransform.h>
 #include <gst/gst.h>
 #include <gst/video/gstvideometa.h>
@@ -11,7 +13,6 @@
 
 #include "chtdrag.h"
 #include "chtinbox.h"
-#include "chtproperties.h"
 #include "chtreporter.h"
 #include "chtroiwalk.h"
 #include "gstchttrackmeta.h"
@@ -22,26 +23,47 @@ using chtgst::BoxRequest;
 using chtgst::Command;
 using chtgst::CommandInbox;
 using chtgst::Drag;
-using chtgst::PropertyRow;
 using chtgst::Settings;
 
 namespace
 {
 
-GParamSpec *specOf(const PropertyRow &row)
+// Every element of the project: the property tests run over each.
+const char *const kElements[]
+    = {"colorhisttrack", "tileservo", "chtmetapublish", "mavlinkcamera", "weightoverlay"};
+
+// The element's own properties (not its base classes'), readable and writable, that are
+// settings: roi is a command (it starts targets, it does not read back what it was given).
+std::vector<GParamSpec *> settingProperties(GstElement *e)
 {
-    GParamSpec *spec = row.spec(row.name, row.nick, row.blurb, G_PARAM_READWRITE);
-    g_param_spec_ref_sink(spec);
-    return spec;
+    guint n = 0;
+    GParamSpec **all = g_object_class_list_properties(G_OBJECT_GET_CLASS(e), &n);
+    std::vector<GParamSpec *> out;
+    for (guint i = 0; i < n; ++i) {
+        GParamSpec *p = all[i];
+        if (p->owner_type == G_OBJECT_TYPE(e) && (p->flags & G_PARAM_READWRITE) == G_PARAM_READWRITE
+            && std::string(p->name) != "roi")
+            out.push_back(p);
+    }
+    g_free(all);
+    return out;
 }
 
-// A value of the row's type other than its default (within its range).
+// A value other than the default (within its range, and one the element takes: a standard
+// baud rate, a valid system list or network).
 void otherValue(GParamSpec *spec, GValue *v)
 {
     g_value_init(v, G_PARAM_SPEC_VALUE_TYPE(spec));
     g_param_value_set_default(spec, v);
+    const std::string name = spec->name;
     const GType t = G_PARAM_SPEC_VALUE_TYPE(spec);
-    if (t == G_TYPE_INT) {
+    if (name == "baud-rate") {
+        g_value_set_uint(v, g_value_get_uint(v) == 9600 ? 19200 : 9600);
+    } else if (name == "allowed-systems") {
+        g_value_set_string(v, "240-255,190");
+    } else if (name == "allowed-address") {
+        g_value_set_string(v, "10.0.0.0/8");
+    } else if (t == G_TYPE_INT) {
         auto *p = G_PARAM_SPEC_INT(spec);
         g_value_set_int(v, p->default_value < p->maximum ? p->default_value + 1 : p->minimum);
     } else if (t == G_TYPE_UINT) {
@@ -56,67 +78,92 @@ void otherValue(GParamSpec *spec, GValue *v)
         g_value_set_string(v, "something-else");
     } else if (G_TYPE_IS_ENUM(t)) {
         GEnumClass *klass = G_PARAM_SPEC_ENUM(spec)->enum_class;
-        g_value_set_enum(v, klass->values[klass->n_values - 1].value);
+        const gint last = klass->values[klass->n_values - 1].value;
+        g_value_set_enum(v, last != g_value_get_enum(v) ? last : klass->values[0].value);
+    } else {
+        ADD_FAILURE() << "no other value for " << name;
     }
+}
+
+std::string show(const GValue *v)
+{
+    gchar *text = g_strdup_value_contents(v);
+    std::string out = text;
+    g_free(text);
+    return out;
 }
 
 } // namespace
 
-// Every row's default is the core's / Settings{}' value: read back through the row's own get.
-TEST(PropertyTable, DefaultsComeFromSettings)
+// A new element reads what gst-inspect-1.0 says its defaults are, for every element's every
+// property (read-only counters included): the settings an element starts with and the
+// defaults its table advertises cannot drift apart.
+TEST(PropertyTable, NewElementsReadTheirAdvertisedDefaults)
 {
-    const Settings defaults;
-    for (const PropertyRow &row : chtgst::propertyTable()) {
-        GParamSpec *spec = specOf(row);
-        GValue fromSpec = G_VALUE_INIT, fromSettings = G_VALUE_INIT;
-        g_value_init(&fromSpec, G_PARAM_SPEC_VALUE_TYPE(spec));
-        g_value_init(&fromSettings, G_PARAM_SPEC_VALUE_TYPE(spec));
-        g_param_value_set_default(spec, &fromSpec);
-        row.get(defaults, &fromSettings);
-        EXPECT_EQ(g_param_values_cmp(spec, &fromSpec, &fromSettings), 0) << row.name;
-        g_value_unset(&fromSpec);
-        g_value_unset(&fromSettings);
-        g_param_spec_unref(spec);
+    for (const char *name : kElements) {
+        GstElement *e = gst_element_factory_make(name, nullptr);
+        ASSERT_NE(e, nullptr) << name;
+        guint n = 0;
+        GParamSpec **all = g_object_class_list_properties(G_OBJECT_GET_CLASS(e), &n);
+        guint checked = 0;
+        for (guint i = 0; i < n; ++i) {
+            GParamSpec *p = all[i];
+            if (p->owner_type != G_OBJECT_TYPE(e) || !(p->flags & G_PARAM_READABLE))
+                continue;
+            GValue got = G_VALUE_INIT, def = G_VALUE_INIT;
+            g_value_init(&got, G_PARAM_SPEC_VALUE_TYPE(p));
+            g_value_init(&def, G_PARAM_SPEC_VALUE_TYPE(p));
+            g_object_get_property(G_OBJECT(e), p->name, &got);
+            g_param_value_set_default(p, &def);
+            EXPECT_EQ(g_param_values_cmp(p, &got, &def), 0)
+                << name << " " << p->name << ": reads " << show(&got) << ", advertises "
+                << show(&def);
+            g_value_unset(&got);
+            g_value_unset(&def);
+            ++checked;
+        }
+        g_free(all);
+        EXPECT_GT(checked, 5u) << name;
+        gst_object_unref(e);
     }
-    // A few spelled out against the core's struct.
-    const cht::TrackerParams core;
-    EXPECT_EQ(defaults.params, core);
 }
 
-// Set then get gives the value back, and changes only that row's field.
+// Set then get gives the value back, and changes no other property: each row writes its own
+// field and only that (a row pointing at the wrong field fails here), on every element.
 TEST(PropertyTable, SetAndGetRoundTripOneFieldEach)
 {
-    std::set<std::string> names;
-    for (const PropertyRow &row : chtgst::propertyTable()) {
-        EXPECT_TRUE(names.insert(row.name).second) << "two rows named " << row.name;
-        GParamSpec *spec = specOf(row);
-        GValue set = G_VALUE_INIT, got = G_VALUE_INIT;
-        otherValue(spec, &set);
-        Settings s;
-        row.set(s, &set);
-        g_value_init(&got, G_PARAM_SPEC_VALUE_TYPE(spec));
-        row.get(s, &got);
-        EXPECT_EQ(g_param_values_cmp(spec, &set, &got), 0) << row.name;
-        // Every other row still reads its default.
-        const Settings defaults;
-        for (const PropertyRow &other : chtgst::propertyTable()) {
-            if (&other == &row)
-                continue;
-            GParamSpec *os = specOf(other);
-            GValue a = G_VALUE_INIT, b = G_VALUE_INIT;
-            g_value_init(&a, G_PARAM_SPEC_VALUE_TYPE(os));
-            g_value_init(&b, G_PARAM_SPEC_VALUE_TYPE(os));
-            other.get(s, &a);
-            other.get(defaults, &b);
-            EXPECT_EQ(g_param_values_cmp(os, &a, &b), 0)
-                << "setting " << row.name << " changed " << other.name;
-            g_value_unset(&a);
-            g_value_unset(&b);
-            g_param_spec_unref(os);
+    for (const char *name : kElements) {
+        GstElement *reference = gst_element_factory_make(name, nullptr);
+        ASSERT_NE(reference, nullptr) << name;
+        const std::vector<GParamSpec *> props = settingProperties(reference);
+        EXPECT_GT(props.size(), 5u) << name;
+        for (GParamSpec *spec : props) {
+            GstElement *e = gst_element_factory_make(name, nullptr);
+            GValue set = G_VALUE_INIT, got = G_VALUE_INIT;
+            otherValue(spec, &set);
+            g_object_set_property(G_OBJECT(e), spec->name, &set);
+            g_value_init(&got, G_PARAM_SPEC_VALUE_TYPE(spec));
+            g_object_get_property(G_OBJECT(e), spec->name, &got);
+            EXPECT_EQ(g_param_values_cmp(spec, &set, &got), 0)
+                << name << " " << spec->name << ": set " << show(&set) << ", read " << show(&got);
+            for (GParamSpec *other : props) {
+                if (other == spec)
+                    continue;
+                GValue a = G_VALUE_INIT, b = G_VALUE_INIT;
+                g_value_init(&a, G_PARAM_SPEC_VALUE_TYPE(other));
+                g_value_init(&b, G_PARAM_SPEC_VALUE_TYPE(other));
+                g_object_get_property(G_OBJECT(e), other->name, &a);
+                g_object_get_property(G_OBJECT(reference), other->name, &b);
+                EXPECT_EQ(g_param_values_cmp(other, &a, &b), 0)
+                    << name << ": setting " << spec->name << " changed " << other->name;
+                g_value_unset(&a);
+                g_value_unset(&b);
+            }
+            g_value_unset(&set);
+            g_value_unset(&got);
+            gst_object_unref(e);
         }
-        g_value_unset(&set);
-        g_value_unset(&got);
-        g_param_spec_unref(spec);
+        gst_object_unref(reference);
     }
 }
 
@@ -127,8 +174,6 @@ TEST(PropertyTable, EveryRowIsInstalledOnTheElement)
     GstElement *e = gst_element_factory_make("colorhisttrack", nullptr);
     ASSERT_NE(e, nullptr);
     GObjectClass *klass = G_OBJECT_GET_CLASS(e);
-    for (const PropertyRow &row : chtgst::propertyTable())
-        EXPECT_NE(g_object_class_find_property(klass, row.name), nullptr) << row.name;
     for (const char *name : {"adapt-threshold", "adapt-max-step", "adapt-min-size",
              "learn-threshold", "particle-sharpness", "roi", "target-count"})
         EXPECT_NE(g_object_class_find_property(klass, name), nullptr) << name;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "chtenums.h"
 #include "colorhisttrack/params.h"
-#include "gstcolorhisttrack.h"
 
 namespace chtgst
 {

@@ -13,25 +13,12 @@
 #include <utility>
 #include <vector>
 
+#include "chtboxrequest.h"
 #include "chtdrag.h"
 #include "colorhisttrack/types.h"
 
 namespace chtgst
 {
-
-// A box in pixels, or normalised to the frame (0..1 each way), as a client sends it.
-struct BoxRequest {
-    double x = 0.0, y = 0.0, width = 0.0, height = 0.0;
-    bool normalized = false;
-
-    static BoxRequest pixels(const cht::Box &b)
-    {
-        return {static_cast<double>(b.x), static_cast<double>(b.y), static_cast<double>(b.width),
-            static_cast<double>(b.height), false};
-    }
-    // The box in pixels of a width x height frame (rounded to whole pixels).
-    cht::Box toPixels(int frameWidth, int frameHeight) const;
-};
 
 // Parses the roi property: boxes "x,y,width,height" separated by ';', either all in pixels
 // (integers, cht::parseBoxList) or all normalised to the frame: every value written with a

@@ -81,8 +81,8 @@
 #include <thread>
 #include <vector>
 
+#include "chtboxrequest.h"
 #include "chtcommand.h"
-#include "chtinbox.h"
 #include "chtmavlink.h"
 #include "chtmavlinkcamera.h"
 #include "chtserial.h"

@@ -1,15 +1,11 @@
 /* SPDX-License-Identifier: LGPL-2.1-or-later */
-/* The colorhisttrack element: colour-histogram tracking of many targets, in place. */
+/* colorhisttrack's enum properties: a part of their own, so that the property table (a part)
+ * and the element header both include them and no part includes the element's header. */
 #pragma once
 
-#include <gst/base/gstbasetransform.h>
-#include <gst/gst.h>
+#include <glib-object.h>
 
 G_BEGIN_DECLS
-
-#define GST_TYPE_COLOR_HIST_TRACK (gst_color_hist_track_get_type())
-G_DECLARE_FINAL_TYPE(
-    GstColorHistTrack, gst_color_hist_track, GST, COLOR_HIST_TRACK, GstBaseTransform)
 
 typedef enum {
     GST_COLOR_HIST_TRACK_METHOD_EXHAUSTIVE = 0,
@@ -25,8 +21,8 @@ typedef enum {
 
 GType gst_color_hist_track_method_get_type(void);
 GType gst_color_hist_track_updates_get_type(void);
+/* GstChtColorSpace itself is the fingerprint meta's (gstchtfingerprintmeta.h); its GType is the
+ * plugin's, registered here for the color-space property. */
 GType gst_cht_color_space_get_type(void);
-
-GST_ELEMENT_REGISTER_DECLARE(colorhisttrack);
 
 G_END_DECLS

@@ -15,18 +15,8 @@
         return s.path;                                                                             \
     }
 
-// The element's enum types live with the table that uses them. A type already registered by
-// another copy of this code in the process (a test binary that also loads the plugin) is
-// reused rather than registered twice.
-namespace
-{
-GType registerEnum(const char *name, const GEnumValue *values)
-{
-    const GType existing = g_type_from_name(name);
-    return existing ? existing : g_enum_register_static(name, values);
-}
-} // namespace
-
+// The element's enum types live with the table that uses them. Only the plugin module links
+// this file (the tests read the table through the element), so each is registered once.
 GType gst_color_hist_track_method_get_type(void)
 {
     static GType type = 0;
@@ -40,7 +30,7 @@ GType gst_color_hist_track_method_get_type(void)
                 "auto"},
             {0, nullptr, nullptr}};
     if (g_once_init_enter(&type))
-        g_once_init_leave(&type, registerEnum("GstColorHistTrackMethod", values));
+        g_once_init_leave(&type, g_enum_register_static("GstColorHistTrackMethod", values));
     return type;
 }
 
@@ -55,7 +45,7 @@ GType gst_color_hist_track_updates_get_type(void)
         {GST_COLOR_HIST_TRACK_UPDATES_NONE, "Post no per-frame messages", "none"},
         {0, nullptr, nullptr}};
     if (g_once_init_enter(&type))
-        g_once_init_leave(&type, registerEnum("GstColorHistTrackUpdates", values));
+        g_once_init_leave(&type, g_enum_register_static("GstColorHistTrackUpdates", values));
     return type;
 }
 
@@ -69,7 +59,7 @@ GType gst_cht_color_space_get_type(void)
             {GST_CHT_COLOR_SPACE_YUV, "YUV, BT.601 (native for I420 and NV12)", "yuv"},
             {0, nullptr, nullptr}};
     if (g_once_init_enter(&type))
-        g_once_init_leave(&type, registerEnum("GstChtColorSpace", values));
+        g_once_init_leave(&type, g_enum_register_static("GstChtColorSpace", values));
     return type;
 }
 
