@@ -5,11 +5,11 @@
 
 #include <glib-object.h>
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "chtenums.h"
+#include "chtproperty.h"
 #include "colorhisttrack/params.h"
 
 namespace chtgst
@@ -41,27 +41,11 @@ struct Settings {
     guint maxTargets = kDefaultMaxTargets;
 };
 
-// One property: its name, nick and blurb, and functions that build its GParamSpec (range and
-// default included), write a GValue into a Settings and read one out.
-struct PropertyRow {
-    const char *name;
-    const char *nick;
-    const char *blurb;
-    std::function<GParamSpec *(
-        const char *name, const char *nick, const char *blurb, GParamFlags flags)>
-        spec;
-    std::function<void(Settings &settings, const GValue *value)> set;
-    std::function<void(const Settings &settings, GValue *value)> get;
-};
+// The id of the table's first property (roi, target-count and qos come before it: the element
+// handles them itself).
+inline constexpr guint kFirstPropertyRow = 4;
 
 // Every property that maps to a Settings field, in the order gst-inspect-1.0 lists them.
-// (`roi` and `target-count` are not settings: the element handles them itself.)
-const std::vector<PropertyRow> &propertyTable();
-
-// Installs every row with property id firstId + its index.
-void installProperties(GObjectClass *klass, guint firstId, GParamFlags flags);
-
-// The row of property `id`, or nullptr when the table does not hold it.
-const PropertyRow *propertyRow(guint id, guint firstId);
+const PropertyTable<Settings> &propertyTable();
 
 } // namespace chtgst

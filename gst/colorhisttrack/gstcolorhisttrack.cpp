@@ -88,6 +88,7 @@ namespace
 
 // `roi` and `target-count` are handled here; the table's rows follow them.
 enum { PROP_0, PROP_ROI, PROP_TARGET_COUNT, PROP_QOS, PROP_FIRST_ROW };
+static_assert(PROP_FIRST_ROW == chtgst::kFirstPropertyRow);
 
 enum { SIGNAL_ADD_TARGET, SIGNAL_REMOVE_TARGET, SIGNAL_CLEAR_TARGETS, LAST_SIGNAL };
 
@@ -266,14 +267,14 @@ static void gst_color_hist_track_set_property(
         GST_INFO_OBJECT(self, "roi set to \"%s\" (%zu boxes)", shortened(roi, 200).c_str(), count);
         return;
     }
-    const chtgst::PropertyRow *row = chtgst::propertyRow(prop_id, PROP_FIRST_ROW);
-    if (!row) {
+    chtgst::Refusal refusal; // no row of colorhisttrack's refuses
+    if (chtgst::propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
+        == chtgst::PropertyTable<chtgst::Settings>::Set::NotInTable) {
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         return;
     }
     {
         std::lock_guard<std::mutex> lock(priv->settingsMutex);
-        row->set(priv->settings, value);
         priv->inbox.setMaxTargets(priv->settings.maxTargets);
     }
     GST_DEBUG_OBJECT(self, "property %s changed", pspec->name);
@@ -292,14 +293,12 @@ static void gst_color_hist_track_get_property(
         g_value_set_boolean(value, gst_base_transform_is_qos_enabled(GST_BASE_TRANSFORM(self)));
         return;
     }
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
     if (prop_id == PROP_ROI) {
+        std::lock_guard<std::mutex> lock(priv->settingsMutex);
         g_value_set_string(value, priv->roi.c_str());
         return;
     }
-    if (const chtgst::PropertyRow *row = chtgst::propertyRow(prop_id, PROP_FIRST_ROW))
-        row->get(priv->settings, value);
-    else
+    if (!chtgst::propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
 }
 
@@ -829,8 +828,8 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
             "and off for a file, so the default shown here (false) is only what it reads before "
             "the first buffer; setting it yourself, true or false, always wins",
             FALSE, rw));
-    // Every other property: one row each in gst/chtproperties.cpp.
-    chtgst::installProperties(gobject_class, PROP_FIRST_ROW, rw);
+    // Every other property: one row each in chtproperties.cpp.
+    chtgst::propertyTable().install(gobject_class, rw);
 
     /**
      * GstColorHistTrack::add-target:

@@ -8,6 +8,10 @@
 namespace chtserial
 {
 
+// The slowest and fastest standard rates, bit/s.
+inline constexpr unsigned kMinRate = 1200;
+inline constexpr unsigned kMaxRate = 921600;
+
 // Whether `rate` (bit/s) is one of the standard rates below.
 bool isStandardRate(unsigned rate);
 

@@ -5,7 +5,7 @@
 # each plugin module links once; it registers no GType, so a test binary may link it beside a
 # loaded plugin.
 chtcommon_lib = static_library('chtcommon',
-  'videoview.cpp', 'chtroiwalk.cpp', 'chtboxrequest.cpp', 'chtserial.cpp',
+  'videoview.cpp', 'chtroiwalk.cpp', 'chtboxrequest.cpp', 'chtserial.cpp', 'chtwarnings.cpp',
   dependencies : [core_dep, chtmeta_dep, gst_dep, gstvideo_dep],
   gnu_symbol_visibility : 'hidden',
   pic : true)

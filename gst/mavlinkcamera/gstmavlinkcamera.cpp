@@ -85,7 +85,10 @@
 #include "chtcommand.h"
 #include "chtmavlink.h"
 #include "chtmavlinkcamera.h"
+#include "chtproperty.h"
 #include "chtserial.h"
+#include "chtserialproperty.h"
+#include "chtwarnings.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_mavlink_camera_debug);
 #define GST_CAT_DEFAULT gst_mavlink_camera_debug
@@ -121,31 +124,6 @@ constexpr std::size_t kMaxPeers = 8;
 constexpr auto kPeerTimeout = std::chrono::seconds(10);
 // A datagram can hold 65,507 bytes of UDP payload; read it whole so that no frame is cut.
 constexpr std::size_t kDatagramSize = 65535;
-
-enum {
-    PROP_0,
-    PROP_TRANSPORT,
-    PROP_BIND_ADDRESS,
-    PROP_BIND_PORT,
-    PROP_REMOTE_HOST,
-    PROP_REMOTE_PORT,
-    PROP_DEVICE,
-    PROP_BAUD_RATE,
-    PROP_SYSTEM_ID,
-    PROP_COMPONENT_ID,
-    PROP_STATUS_RATE,
-    PROP_POINT_SIZE,
-    PROP_SIGNING_KEY,
-    PROP_ALLOWED_SYSTEMS,
-    PROP_ALLOWED_ADDRESS,
-    PROP_VIDEO_URI,
-    PROP_BOUND_PORT,
-    PROP_PACKETS_RECEIVED,
-    PROP_PACKETS_SENT,
-    PROP_BAD_PACKETS,
-    PROP_FOREIGN_PACKETS,
-    PROP_REFUSED_PACKETS,
-};
 
 using Clock = std::chrono::steady_clock;
 
@@ -260,16 +238,15 @@ std::uint64_t signingNow()
 } // namespace
 
 struct GstMavlinkCameraPrivate {
-    // Lock order: settingsMutex, trackMutex and warningsMutex are never held together, nor
-    // while posting a message or pushing an event.
+    // settingsMutex and trackMutex are never held together, nor while posting a message or
+    // pushing an event.
     std::mutex settingsMutex;
     Settings settings;
     std::mutex trackMutex;
     mav::TrackState track{kRequestTimeout}; // what the ground station asked for and got
     int width = 0, height = 0; // of the negotiated caps (trackMutex)
     double framerate = 0; // trackMutex
-    std::mutex warningsMutex;
-    std::vector<std::string> earlyWarnings; // refused values set before there was a bus
+    chtgst::SettingWarnings warnings; // refused values, kept until there is a bus
     Counters counters;
     std::atomic<guint> boundPort{0};
     std::atomic<guint> nextRequestId{1};
@@ -306,43 +283,6 @@ GType gst_mavlink_camera_transport_get_type(void)
 
 namespace
 {
-
-// --- refused settings ---
-
-bool hasBus(GstMavlinkCamera *self)
-{
-    GstBus *bus = gst_element_get_bus(GST_ELEMENT(self));
-    if (bus)
-        gst_object_unref(bus);
-    return bus != nullptr;
-}
-
-// A refused property value: to the log (gst-launch prints it) and as a warning message on the
-// bus, kept until the element has one.
-void refuseValue(GstMavlinkCamera *self, const std::string &what, const std::string &why)
-{
-    g_warning("mavlinkcamera: %s (%s)", what.c_str(), why.c_str());
-    const std::string text = what + ": " + why;
-    if (hasBus(self)) {
-        GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", text.c_str()), (nullptr));
-        return;
-    }
-    std::lock_guard<std::mutex> lock(self->priv->warningsMutex);
-    self->priv->earlyWarnings.push_back(text);
-}
-
-void postEarlyWarnings(GstMavlinkCamera *self)
-{
-    if (!hasBus(self))
-        return;
-    std::vector<std::string> early;
-    {
-        std::lock_guard<std::mutex> lock(self->priv->warningsMutex);
-        early.swap(self->priv->earlyWarnings);
-    }
-    for (const std::string &w : early)
-        GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", w.c_str()), (nullptr));
-}
 
 // --- sending (I/O thread) ---
 
@@ -1121,7 +1061,7 @@ static GstStateChangeReturn gst_mavlink_camera_change_state(
 {
     if (transition == GST_STATE_CHANGE_NULL_TO_READY
         || transition == GST_STATE_CHANGE_READY_TO_PAUSED)
-        postEarlyWarnings(GST_MAVLINK_CAMERA(element));
+        GST_MAVLINK_CAMERA(element)->priv->warnings.postPending(element);
     return GST_ELEMENT_CLASS(gst_mavlink_camera_parent_class)->change_state(element, transition);
 }
 
@@ -1276,93 +1216,164 @@ static GstFlowReturn gst_mavlink_camera_transform_ip(GstBaseTransform *trans, Gs
     return GST_FLOW_OK;
 }
 
+namespace
+{
+
+using chtgst::PropertyTable;
+namespace rows = chtgst::rows;
+
+template <typename F> auto counter(F field)
+{
+    return [field](GObject *e) -> guint64 {
+        return field(GST_MAVLINK_CAMERA(e)->priv->counters).load();
+    };
+}
+
+const PropertyTable<Settings> &propertyTable()
+{
+    const auto rw = static_cast<GParamFlags>(
+        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
+    static const PropertyTable<Settings> table(
+        {
+            rows::enumRow<Settings>("transport", "Transport", "UDP datagrams or a serial line",
+                CHT_FIELD(transport), gst_mavlink_camera_transport_get_type),
+            rows::stringRow<Settings>("bind-address", "Bind address",
+                "Local IPv4 address to listen on (udp); the default 0.0.0.0 is every interface, "
+                "as ground stations expect: anyone who reaches the port can command the camera "
+                "unless signing-key or allowed-address / allowed-systems are set",
+                CHT_FIELD(bindAddress)),
+            rows::uintRow<Settings>("bind-port", "Bind port",
+                "Local UDP port to listen on; 0 = any free port (see bound-port)",
+                CHT_FIELD(bindPort), 0, 65535),
+            rows::stringRow<Settings>("remote-host", "Remote host",
+                "Host to send to (udp), e.g. a ground station, besides every ground station "
+                "heard from in the last 10 s (at most 8); empty = only those",
+                CHT_FIELD(remoteHost)),
+            rows::uintRow<Settings>("remote-port", "Remote port", "UDP port of remote-host",
+                CHT_FIELD(remotePort), 1, 65535),
+            rows::stringRow<Settings>("device", "Device",
+                "Serial device (transport=serial): a tty or a pseudo-terminal", CHT_FIELD(device)),
+            chtgst::baudRateRow<Settings>("Line rate in bit/s (transport=serial), a standard rate "
+                                          "from 1200 to 921600 (8N1)",
+                CHT_FIELD(baudRate)),
+            rows::uintRow<Settings>("system-id", "System id",
+                "MAVLink system id of this component (the vehicle's)", CHT_FIELD(systemId), 1, 255),
+            rows::uintRow<Settings>("component-id", "Component id",
+                "MAVLink component id (100 = MAV_COMP_ID_CAMERA); 1-6 name autopilot cameras "
+                "and are not allowed",
+                CHT_FIELD(componentId), kMinComponentId, 255),
+            rows::doubleRow<Settings>("status-rate", "Status rate",
+                "CAMERA_TRACKING_IMAGE_STATUS messages per second while tracking (while idle "
+                "only after a ground station's SET_MESSAGE_INTERVAL); 0 = off",
+                CHT_FIELD(statusRate), 0.0, kMaxStatusRate)
+                .withFlags(rw),
+            rows::doubleRow<Settings>("point-size", "Point box size",
+                "Unused since 0.2: TRACK_POINT's radius sets the box (0 = one pixel, as the "
+                "protocol has it); kept so that pipelines setting it still parse",
+                CHT_FIELD(pointSize), 0.01, 1.0)
+                .withFlags(rw),
+            rows::parsedStringRow<Settings>(
+                "signing-key", "Signing key",
+                "MAVLink 2 signing secret, 64 hex digits (32 bytes; write-only); when set, every "
+                "frame sent is signed and only frames signed with it and a fresh timestamp are "
+                "obeyed; empty = no signing",
+                "",
+                [](Settings &s, const std::string &text, chtgst::Refusal *refusal) {
+                    std::optional<mav::SigningKey> key;
+                    if (!text.empty() && !(key = mav::parseSigningKey(text))) {
+                        *refusal
+                            = {"signing-key refused", "it must be 64 hex digits (a 32-byte key)"};
+                        return false;
+                    }
+                    s.signingKey = key;
+                    return true;
+                },
+                nullptr)
+                .withFlags(static_cast<GParamFlags>(
+                    G_PARAM_WRITABLE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY)),
+            rows::parsedStringRow<Settings>(
+                "allowed-systems", "Allowed systems",
+                "System ids whose frames are obeyed, e.g. \"255\" or \"240-255,190\"; empty = "
+                "any",
+                "",
+                [](Settings &s, const std::string &text, chtgst::Refusal *refusal) {
+                    std::string problem;
+                    auto systems = mav::parseSystemList(text, &problem);
+                    if (!systems) {
+                        *refusal = {"allowed-systems \"" + text + "\" refused", problem};
+                        return false;
+                    }
+                    s.allowedSystemsText = text;
+                    s.allowedSystems = *systems;
+                    return true;
+                },
+                [](const Settings &s) { return s.allowedSystemsText; }),
+            rows::parsedStringRow<Settings>(
+                "allowed-address", "Allowed address",
+                "IPv4 address or network (a.b.c.d[/bits]) datagrams are taken from (udp); empty "
+                "= any",
+                "",
+                [](Settings &s, const std::string &text, chtgst::Refusal *refusal) {
+                    std::string problem;
+                    auto address = mav::parseAddressFilter(text, &problem);
+                    if (!address) {
+                        *refusal = {"allowed-address \"" + text + "\" refused", problem};
+                        return false;
+                    }
+                    s.allowedAddressText = text;
+                    s.allowedAddress = *address;
+                    return true;
+                },
+                [](const Settings &s) { return s.allowedAddressText; }),
+            rows::stringRow<Settings>("video-uri", "Video URI",
+                "URI of the video stream served beside this camera (e.g. "
+                "rtsp://drone:8554/cam), advertised with VIDEO_STREAM_INFORMATION; empty = none",
+                CHT_FIELD(videoUri)),
+            rows::counterRow<Settings>(
+                "bound-port", "Bound port",
+                "The UDP port listened on while running; 0 = not running",
+                [](const char *n, const char *k, const char *b, GParamFlags flags) {
+                    return g_param_spec_uint(n, k, b, 0, 65535, 0, flags);
+                },
+                [](GObject *e, GValue *v) {
+                    g_value_set_uint(v, GST_MAVLINK_CAMERA(e)->priv->boundPort.load());
+                }),
+            rows::uint64Counter<Settings>("packets-received", "Packets received",
+                "Valid MAVLink packets received from others",
+                counter([](Counters & c) -> auto & { return c.received; })),
+            rows::uint64Counter<Settings>("packets-sent", "Packets sent", "MAVLink packets sent",
+                counter([](Counters & c) -> auto & { return c.sent; })),
+            rows::uint64Counter<Settings>("bad-packets", "Bad packets",
+                "Packets ignored for a bad checksum, length or framing, or stray bytes",
+                counter([](Counters & c) -> auto & { return c.bad; })),
+            rows::uint64Counter<Settings>("foreign-packets", "Foreign packets",
+                "Valid packets ignored: for another component, or of messages not used here",
+                counter([](Counters & c) -> auto & { return c.foreign; })),
+            rows::uint64Counter<Settings>("refused-packets", "Refused packets",
+                "Packets refused by signing-key (unsigned, bad signature, replayed or stale "
+                "timestamp), allowed-systems or allowed-address",
+                counter([](Counters & c) -> auto & { return c.refused; })),
+        },
+        1);
+    return table;
+}
+
+} // namespace
+
 static void gst_mavlink_camera_set_property(
     GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
 {
     auto *self = GST_MAVLINK_CAMERA(object);
-    if (prop_id == PROP_BAUD_RATE && !chtserial::isStandardRate(g_value_get_uint(value))) {
-        refuseValue(self,
-            "baud-rate " + std::to_string(g_value_get_uint(value))
-                + " refused: not a standard rate",
-            std::string("use ") + chtserial::standardRates());
-        return;
-    }
-    // Values parsed before they are taken: a bad one is refused alone, the old one stays.
-    std::optional<mav::SigningKey> key;
-    std::optional<std::vector<std::uint8_t>> systems;
-    std::optional<mav::AddressFilter> address;
-    const char *text = G_VALUE_HOLDS_STRING(value) ? g_value_get_string(value) : nullptr;
-    const std::string textValue = text ? text : "";
-    std::string problem;
-    if (prop_id == PROP_SIGNING_KEY && !textValue.empty()
-        && !(key = mav::parseSigningKey(textValue))) {
-        refuseValue(self, "signing-key refused", "it must be 64 hex digits (a 32-byte key)");
-        return;
-    }
-    if (prop_id == PROP_ALLOWED_SYSTEMS && !(systems = mav::parseSystemList(textValue, &problem))) {
-        refuseValue(self, "allowed-systems \"" + textValue + "\" refused", problem);
-        return;
-    }
-    if (prop_id == PROP_ALLOWED_ADDRESS
-        && !(address = mav::parseAddressFilter(textValue, &problem))) {
-        refuseValue(self, "allowed-address \"" + textValue + "\" refused", problem);
-        return;
-    }
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    Settings &s = self->priv->settings;
-    auto str = [value]() {
-        const char *v = g_value_get_string(value);
-        return std::string(v ? v : "");
-    };
-    switch (prop_id) {
-    case PROP_TRANSPORT:
-        s.transport = static_cast<GstMavlinkCameraTransport>(g_value_get_enum(value));
+    GstMavlinkCameraPrivate *priv = self->priv;
+    // A bad value is refused alone (parsed before it is taken); the old one stays.
+    chtgst::Refusal refusal;
+    switch (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)) {
+    case PropertyTable<Settings>::Set::Taken:
         break;
-    case PROP_BIND_ADDRESS:
-        s.bindAddress = str();
+    case PropertyTable<Settings>::Set::Refused:
+        priv->warnings.warn(GST_ELEMENT(self), refusal.text, refusal.detail);
         break;
-    case PROP_BIND_PORT:
-        s.bindPort = g_value_get_uint(value);
-        break;
-    case PROP_REMOTE_HOST:
-        s.remoteHost = str();
-        break;
-    case PROP_REMOTE_PORT:
-        s.remotePort = g_value_get_uint(value);
-        break;
-    case PROP_DEVICE:
-        s.device = str();
-        break;
-    case PROP_BAUD_RATE:
-        s.baudRate = g_value_get_uint(value);
-        break;
-    case PROP_SYSTEM_ID:
-        s.systemId = g_value_get_uint(value);
-        break;
-    case PROP_COMPONENT_ID:
-        s.componentId = g_value_get_uint(value);
-        break;
-    case PROP_STATUS_RATE:
-        s.statusRate = g_value_get_double(value);
-        break;
-    case PROP_POINT_SIZE:
-        s.pointSize = g_value_get_double(value);
-        break;
-    case PROP_SIGNING_KEY:
-        s.signingKey = key;
-        break;
-    case PROP_ALLOWED_SYSTEMS:
-        s.allowedSystemsText = textValue;
-        s.allowedSystems = *systems;
-        break;
-    case PROP_ALLOWED_ADDRESS:
-        s.allowedAddressText = textValue;
-        s.allowedAddress = *address;
-        break;
-    case PROP_VIDEO_URI:
-        s.videoUri = str();
-        break;
-    default:
+    case PropertyTable<Settings>::Set::NotInTable:
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         break;
     }
@@ -1371,79 +1382,9 @@ static void gst_mavlink_camera_set_property(
 static void gst_mavlink_camera_get_property(
     GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
 {
-    auto *self = GST_MAVLINK_CAMERA(object);
-    GstMavlinkCameraPrivate *priv = self->priv;
-    switch (prop_id) {
-    case PROP_BOUND_PORT:
-        g_value_set_uint(value, priv->boundPort.load());
-        return;
-    case PROP_PACKETS_RECEIVED:
-        g_value_set_uint64(value, priv->counters.received.load());
-        return;
-    case PROP_PACKETS_SENT:
-        g_value_set_uint64(value, priv->counters.sent.load());
-        return;
-    case PROP_BAD_PACKETS:
-        g_value_set_uint64(value, priv->counters.bad.load());
-        return;
-    case PROP_FOREIGN_PACKETS:
-        g_value_set_uint64(value, priv->counters.foreign.load());
-        return;
-    case PROP_REFUSED_PACKETS:
-        g_value_set_uint64(value, priv->counters.refused.load());
-        return;
-    default:
-        break;
-    }
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
-    const Settings &s = priv->settings;
-    switch (prop_id) {
-    case PROP_TRANSPORT:
-        g_value_set_enum(value, s.transport);
-        break;
-    case PROP_BIND_ADDRESS:
-        g_value_set_string(value, s.bindAddress.c_str());
-        break;
-    case PROP_BIND_PORT:
-        g_value_set_uint(value, s.bindPort);
-        break;
-    case PROP_REMOTE_HOST:
-        g_value_set_string(value, s.remoteHost.c_str());
-        break;
-    case PROP_REMOTE_PORT:
-        g_value_set_uint(value, s.remotePort);
-        break;
-    case PROP_DEVICE:
-        g_value_set_string(value, s.device.c_str());
-        break;
-    case PROP_BAUD_RATE:
-        g_value_set_uint(value, s.baudRate);
-        break;
-    case PROP_SYSTEM_ID:
-        g_value_set_uint(value, s.systemId);
-        break;
-    case PROP_COMPONENT_ID:
-        g_value_set_uint(value, s.componentId);
-        break;
-    case PROP_STATUS_RATE:
-        g_value_set_double(value, s.statusRate);
-        break;
-    case PROP_POINT_SIZE:
-        g_value_set_double(value, s.pointSize);
-        break;
-    case PROP_ALLOWED_SYSTEMS:
-        g_value_set_string(value, s.allowedSystemsText.c_str());
-        break;
-    case PROP_ALLOWED_ADDRESS:
-        g_value_set_string(value, s.allowedAddressText.c_str());
-        break;
-    case PROP_VIDEO_URI:
-        g_value_set_string(value, s.videoUri.c_str());
-        break;
-    default:
+    GstMavlinkCameraPrivate *priv = GST_MAVLINK_CAMERA(object)->priv;
+    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
 }
 
 static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
@@ -1478,102 +1419,9 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
         "colorhisttrack target and get CAMERA_TRACKING_IMAGE_STATUS",
         "colorhisttrack developers");
 
-    const auto rw = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
-    const auto rwReady = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
-    const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
-    g_object_class_install_property(gobject_class, PROP_TRANSPORT,
-        g_param_spec_enum("transport", "Transport", "UDP datagrams or a serial line",
-            gst_mavlink_camera_transport_get_type(), kDefaultTransport, rwReady));
-    g_object_class_install_property(gobject_class, PROP_BIND_ADDRESS,
-        g_param_spec_string("bind-address", "Bind address",
-            "Local IPv4 address to listen on (udp); the default 0.0.0.0 is every interface, as "
-            "ground stations expect: anyone who reaches the port can command the camera unless "
-            "signing-key or allowed-address / allowed-systems are set",
-            kDefaultBindAddress, rwReady));
-    g_object_class_install_property(gobject_class, PROP_BIND_PORT,
-        g_param_spec_uint("bind-port", "Bind port",
-            "Local UDP port to listen on; 0 = any free port (see bound-port)", 0, 65535,
-            kDefaultBindPort, rwReady));
-    g_object_class_install_property(gobject_class, PROP_REMOTE_HOST,
-        g_param_spec_string("remote-host", "Remote host",
-            "Host to send to (udp), e.g. a ground station, besides every ground station heard "
-            "from in the last 10 s (at most 8); empty = only those",
-            "", rwReady));
-    g_object_class_install_property(gobject_class, PROP_REMOTE_PORT,
-        g_param_spec_uint("remote-port", "Remote port", "UDP port of remote-host", 1, 65535,
-            kDefaultRemotePort, rwReady));
-    g_object_class_install_property(gobject_class, PROP_DEVICE,
-        g_param_spec_string("device", "Device",
-            "Serial device (transport=serial): a tty or a pseudo-terminal", "", rwReady));
-    g_object_class_install_property(gobject_class, PROP_BAUD_RATE,
-        g_param_spec_uint("baud-rate", "Baud rate",
-            "Line rate in bit/s (transport=serial), a standard rate from 1200 to 921600 (8N1)",
-            1200, 921600, kDefaultBaudRate, rwReady));
-    g_object_class_install_property(gobject_class, PROP_SYSTEM_ID,
-        g_param_spec_uint("system-id", "System id",
-            "MAVLink system id of this component (the vehicle's)", 1, 255, kDefaultSystemId,
-            rwReady));
-    g_object_class_install_property(gobject_class, PROP_COMPONENT_ID,
-        g_param_spec_uint("component-id", "Component id",
-            "MAVLink component id (100 = MAV_COMP_ID_CAMERA); 1-6 name autopilot cameras and "
-            "are not allowed",
-            kMinComponentId, 255, kDefaultComponentId, rwReady));
-    g_object_class_install_property(gobject_class, PROP_STATUS_RATE,
-        g_param_spec_double("status-rate", "Status rate",
-            "CAMERA_TRACKING_IMAGE_STATUS messages per second while tracking (while idle only "
-            "after a ground station's SET_MESSAGE_INTERVAL); 0 = off",
-            0.0, kMaxStatusRate, kDefaultStatusRate, rw));
-    g_object_class_install_property(gobject_class, PROP_POINT_SIZE,
-        g_param_spec_double("point-size", "Point box size",
-            "Unused since 0.2: TRACK_POINT's radius sets the box (0 = one pixel, as the "
-            "protocol has it); kept so that pipelines setting it still parse",
-            0.01, 1.0, kDefaultPointSize, rw));
-    g_object_class_install_property(gobject_class, PROP_SIGNING_KEY,
-        g_param_spec_string("signing-key", "Signing key",
-            "MAVLink 2 signing secret, 64 hex digits (32 bytes; write-only); when set, every "
-            "frame sent is signed and only frames signed with it and a fresh timestamp are "
-            "obeyed; empty = no signing",
-            "",
-            static_cast<GParamFlags>(
-                G_PARAM_WRITABLE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY)));
-    g_object_class_install_property(gobject_class, PROP_ALLOWED_SYSTEMS,
-        g_param_spec_string("allowed-systems", "Allowed systems",
-            "System ids whose frames are obeyed, e.g. \"255\" or \"240-255,190\"; empty = any", "",
-            rwReady));
-    g_object_class_install_property(gobject_class, PROP_ALLOWED_ADDRESS,
-        g_param_spec_string("allowed-address", "Allowed address",
-            "IPv4 address or network (a.b.c.d[/bits]) datagrams are taken from (udp); empty = "
-            "any",
-            "", rwReady));
-    g_object_class_install_property(gobject_class, PROP_VIDEO_URI,
-        g_param_spec_string("video-uri", "Video URI",
-            "URI of the video stream served beside this camera (e.g. "
-            "rtsp://drone:8554/cam), advertised with VIDEO_STREAM_INFORMATION; empty = none",
-            "", rwReady));
-    g_object_class_install_property(gobject_class, PROP_BOUND_PORT,
-        g_param_spec_uint("bound-port", "Bound port",
-            "The UDP port listened on while running; 0 = not running", 0, 65535, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_PACKETS_RECEIVED,
-        g_param_spec_uint64("packets-received", "Packets received",
-            "Valid MAVLink packets received from others", 0, G_MAXUINT64, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_PACKETS_SENT,
-        g_param_spec_uint64(
-            "packets-sent", "Packets sent", "MAVLink packets sent", 0, G_MAXUINT64, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_BAD_PACKETS,
-        g_param_spec_uint64("bad-packets", "Bad packets",
-            "Packets ignored for a bad checksum, length or framing, or stray bytes", 0, G_MAXUINT64,
-            0, ro));
-    g_object_class_install_property(gobject_class, PROP_FOREIGN_PACKETS,
-        g_param_spec_uint64("foreign-packets", "Foreign packets",
-            "Valid packets ignored: for another component, or of messages not used here", 0,
-            G_MAXUINT64, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_REFUSED_PACKETS,
-        g_param_spec_uint64("refused-packets", "Refused packets",
-            "Packets refused by signing-key (unsigned, bad signature, replayed or stale "
-            "timestamp), allowed-systems or allowed-address",
-            0, G_MAXUINT64, 0, ro));
+    propertyTable().install(gobject_class,
+        static_cast<GParamFlags>(
+            G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY));
 
     gst_type_mark_as_plugin_api(
         gst_mavlink_camera_transport_get_type(), static_cast<GstPluginAPIFlags>(0));

@@ -59,8 +59,8 @@
 #include <string>
 #include <type_traits>
 #include <unistd.h>
-#include <variant>
 
+#include "chtproperty.h"
 #include "gstchttrackmeta.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_cht_meta_publish_debug);
@@ -82,19 +82,6 @@ struct Settings {
     gint port = kDefaultPort;
     GstChtMetaPublishFormat format = kDefaultFormat;
     std::string source; // format=gva's "source"; empty: the URI upstream answers
-};
-
-// One row per setting: install, set and get are generated from this table, with the defaults
-// read from Settings{}, so a property cannot be declared and never installed. The property id of
-// row i is i + 1; the read-only counters follow the table.
-struct SettingRow {
-    const char *name;
-    const char *nick;
-    const char *blurb;
-    std::variant<GstChtMetaPublishMethod Settings::*, GstChtMetaPublishFormat Settings::*,
-        std::string Settings::*, gint Settings::*>
-        field;
-    gint minimum = 0, maximum = 0; // gint fields only
 };
 
 /**
@@ -128,35 +115,6 @@ struct SettingRow {
  *
  * The `source` field of format=gva; empty: the URI upstream answers to a URI query. Since: 0.1
  */
-const SettingRow kSettingRows[] = {
-    {"method", "Method",
-        "Where the JSON lines go: a file (location), stdout, or UDP datagrams (host, port)",
-        &Settings::method},
-    {"location", "Location", "File to write with method=file (truncated on start); required for it",
-        &Settings::location},
-    {"host", "Host", "Receiver of method=udp: an IPv4/IPv6 address or a host name",
-        &Settings::host},
-    {"port", "Port",
-        "UDP port of method=udp, 1..65535; 0 (default) = not set, method=udp then fails to "
-        "start",
-        &Settings::port, 0, 65535},
-    {"format", "Format",
-        "Layout of each line: colorhisttrack (default; docs/metadata-schema.json) or gva "
-        "(DL Streamer gvametapublish's objects/detection layout; docs/metadata-schema-gva.json)",
-        &Settings::format},
-    {"source", "Source",
-        "The \"source\" of each line in format=gva (gvametaconvert's source, e.g. the media URI); "
-        "empty (default) = the URI that upstream answers (filesrc: file:///...), left out when "
-        "there is none",
-        &Settings::source},
-};
-constexpr guint kSettingCount = G_N_ELEMENTS(kSettingRows);
-
-enum {
-    PROP_FRAMES_PUBLISHED = kSettingCount + 1,
-    PROP_FRAMES_DROPPED,
-};
-
 // The open output. Touched by start/stop and the streaming thread only, never at once.
 struct State {
     GstChtMetaPublishMethod method = kDefaultMethod;
@@ -711,61 +669,83 @@ static GstFlowReturn gst_cht_meta_publish_transform_ip(GstBaseTransform *trans, 
     return GST_FLOW_OK;
 }
 
+namespace
+{
+
+using chtgst::PropertyTable;
+namespace rows = chtgst::rows;
+
+// A counter of the element's, for a read-only row.
+template <typename F> auto counter(F field)
+{
+    return [field](GObject *e) -> guint64 { return field(GST_CHT_META_PUBLISH(e)->priv)->load(); };
+}
+
+const PropertyTable<Settings> &propertyTable()
+{
+    static const PropertyTable<Settings> table(
+        {
+            rows::enumRow<Settings>("method", "Method",
+                "Where the JSON lines go: a file (location), stdout, or UDP datagrams (host, port)",
+                CHT_FIELD(method), gst_cht_meta_publish_method_get_type),
+            rows::stringRow<Settings>("location", "Location",
+                "File to write with method=file (truncated on start); required for it",
+                CHT_FIELD(location)),
+            rows::stringRow<Settings>("host", "Host",
+                "Receiver of method=udp: an IPv4/IPv6 address or a host name", CHT_FIELD(host)),
+            rows::intRow<Settings>("port", "Port",
+                "UDP port of method=udp, 1..65535; 0 (default) = not set, method=udp then fails to "
+                "start",
+                CHT_FIELD(port), 0, 65535),
+            rows::enumRow<Settings>("format", "Format",
+                "Layout of each line: colorhisttrack (default; docs/metadata-schema.json) or gva "
+                "(DL Streamer gvametapublish's objects/detection layout; "
+                "docs/metadata-schema-gva.json)",
+                CHT_FIELD(format), gst_cht_meta_publish_format_get_type),
+            rows::stringRow<Settings>("source", "Source",
+                "The \"source\" of each line in format=gva (gvametaconvert's source, e.g. the "
+                "media URI); empty (default) = the URI that upstream answers (filesrc: "
+                "file:///...), left out when there is none",
+                CHT_FIELD(source)),
+            /**
+             * GstChtMetaPublish:frames-published:
+             *
+             * Lines written or datagrams sent since the start. Since: 0.1
+             */
+            rows::uint64Counter<Settings>("frames-published", "Frames published",
+                "Lines written or datagrams sent since the start",
+                counter([](GstChtMetaPublishPrivate *p) { return &p->published; })),
+            /**
+             * GstChtMetaPublish:frames-dropped:
+             *
+             * Datagrams that could not be sent (method=udp) since the start. Since: 0.1
+             */
+            rows::uint64Counter<Settings>("frames-dropped", "Frames dropped",
+                "Datagrams not sent because the socket refused them (method=udp)",
+                counter([](GstChtMetaPublishPrivate *p) { return &p->dropped; })),
+        },
+        1);
+    return table;
+}
+
+} // namespace
+
 static void gst_cht_meta_publish_set_property(
     GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
 {
-    if (prop_id == 0 || prop_id > kSettingCount) {
+    GstChtMetaPublishPrivate *priv = GST_CHT_META_PUBLISH(object)->priv;
+    chtgst::Refusal refusal; // no row refuses
+    if (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
+        == PropertyTable<Settings>::Set::NotInTable)
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        return;
-    }
-    auto *self = GST_CHT_META_PUBLISH(object);
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    Settings &s = self->priv->settings;
-    std::visit(
-        [&](auto field) {
-            using T = std::remove_reference_t<decltype(s.*field)>;
-            if constexpr (std::is_enum_v<T>) {
-                s.*field = static_cast<T>(g_value_get_enum(value));
-            } else if constexpr (std::is_same_v<T, std::string>) {
-                const char *v = g_value_get_string(value);
-                s.*field = v ? v : "";
-            } else {
-                s.*field = g_value_get_int(value);
-            }
-        },
-        kSettingRows[prop_id - 1].field);
 }
 
 static void gst_cht_meta_publish_get_property(
     GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
 {
-    auto *self = GST_CHT_META_PUBLISH(object);
-    GstChtMetaPublishPrivate *priv = self->priv;
-    if (prop_id == PROP_FRAMES_PUBLISHED) {
-        g_value_set_uint64(value, priv->published);
-        return;
-    }
-    if (prop_id == PROP_FRAMES_DROPPED) {
-        g_value_set_uint64(value, priv->dropped);
-        return;
-    }
-    if (prop_id == 0 || prop_id > kSettingCount) {
+    GstChtMetaPublishPrivate *priv = GST_CHT_META_PUBLISH(object)->priv;
+    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        return;
-    }
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
-    const Settings &s = priv->settings;
-    std::visit(
-        [&](auto field) {
-            using T = std::remove_cv_t<std::remove_reference_t<decltype(s.*field)>>;
-            if constexpr (std::is_enum_v<T>)
-                g_value_set_enum(value, s.*field);
-            else if constexpr (std::is_same_v<T, std::string>)
-                g_value_set_string(value, (s.*field).c_str());
-            else
-                g_value_set_int(value, s.*field);
-        },
-        kSettingRows[prop_id - 1].field);
 }
 
 static void gst_cht_meta_publish_init(GstChtMetaPublish *self)
@@ -797,48 +777,9 @@ static void gst_cht_meta_publish_class_init(GstChtMetaPublishClass *klass)
     gobject_class->get_property = gst_cht_meta_publish_get_property;
     gobject_class->finalize = gst_cht_meta_publish_finalize;
 
-    const auto rwReady = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
-    const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
-    const Settings defaults;
-    for (guint i = 0; i < kSettingCount; ++i) {
-        const SettingRow &row = kSettingRows[i];
-        GParamSpec *spec = std::visit(
-            [&](auto field) -> GParamSpec * {
-                using T = std::remove_cv_t<std::remove_reference_t<decltype(defaults.*field)>>;
-                if constexpr (std::is_same_v<T, GstChtMetaPublishMethod>)
-                    return g_param_spec_enum(row.name, row.nick, row.blurb,
-                        gst_cht_meta_publish_method_get_type(), defaults.*field, rwReady);
-                else if constexpr (std::is_same_v<T, GstChtMetaPublishFormat>)
-                    return g_param_spec_enum(row.name, row.nick, row.blurb,
-                        gst_cht_meta_publish_format_get_type(), defaults.*field, rwReady);
-                else if constexpr (std::is_same_v<T, std::string>)
-                    return g_param_spec_string(
-                        row.name, row.nick, row.blurb, (defaults.*field).c_str(), rwReady);
-                else
-                    return g_param_spec_int(row.name, row.nick, row.blurb, row.minimum, row.maximum,
-                        defaults.*field, rwReady);
-            },
-            row.field);
-        g_object_class_install_property(gobject_class, i + 1, spec);
-    }
-    /**
-     * GstChtMetaPublish:frames-published:
-     *
-     * Lines written or datagrams sent since the start. Since: 0.1
-     */
-    g_object_class_install_property(gobject_class, PROP_FRAMES_PUBLISHED,
-        g_param_spec_uint64("frames-published", "Frames published",
-            "Lines written or datagrams sent since the start", 0, G_MAXUINT64, 0, ro));
-    /**
-     * GstChtMetaPublish:frames-dropped:
-     *
-     * Datagrams that could not be sent (method=udp) since the start. Since: 0.1
-     */
-    g_object_class_install_property(gobject_class, PROP_FRAMES_DROPPED,
-        g_param_spec_uint64("frames-dropped", "Frames dropped",
-            "Datagrams not sent because the socket refused them (method=udp)", 0, G_MAXUINT64, 0,
-            ro));
+    propertyTable().install(gobject_class,
+        static_cast<GParamFlags>(
+            G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY));
 
     gst_element_class_set_static_metadata(element_class, "Tracking metadata publisher",
         "Filter/Metadata",

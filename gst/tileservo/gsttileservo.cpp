@@ -41,8 +41,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "chtproperty.h"
 #include "chtroiwalk.h"
 #include "chtserial.h"
+#include "chtserialproperty.h"
+#include "chtwarnings.h"
 #include "colorhisttrack/tiles.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_tile_servo_debug);
@@ -52,7 +55,6 @@ namespace
 {
 
 constexpr guint kDefaultBaudRate = 115200;
-constexpr int kDefaultTiles = cht::kPaperTiles;
 constexpr GstTileServoLostAction kDefaultLostAction = GST_TILE_SERVO_LOST_CENTRE;
 constexpr guint kDefaultLostValue = 0;
 constexpr gboolean kDefaultPostMessages = FALSE;
@@ -61,27 +63,6 @@ constexpr GstClockTime kReopenInterval = 200 * GST_MSECOND;
 // A device that reopens but keeps failing (/dev/full, a wedged adapter) warns once, then at
 // most once per this interval, with the number of failures the warning stands for.
 constexpr GstClockTime kVanishedWarningInterval = 10 * GST_SECOND;
-
-enum {
-    PROP_0,
-    PROP_DEVICE,
-    PROP_BAUD_RATE,
-    PROP_TILES_X,
-    PROP_TILES_Y,
-    PROP_ENCODING,
-    PROP_INVERT_X,
-    PROP_INVERT_Y,
-    PROP_LOST_ACTION,
-    PROP_LOST_VALUE,
-    PROP_TARGET_ID,
-    PROP_ROI_TYPE,
-    PROP_POST_MESSAGES,
-    PROP_BYTES_WRITTEN,
-    PROP_BYTES_DROPPED,
-    PROP_LAST_BYTE,
-    PROP_LAST_TILE_X,
-    PROP_LAST_TILE_Y,
-};
 
 struct Settings {
     std::string device;
@@ -115,14 +96,12 @@ struct State {
 } // namespace
 
 struct GstTileServoPrivate {
-    // Lock order: stateMutex before settingsMutex; no lock is held while posting.
+    // The two locks are never held together; no lock is held while posting.
     std::mutex settingsMutex;
     Settings settings;
-    // A baud-rate refused while the element had no bus (gst-launch sets properties before it
-    // adds the element to the pipeline), warned about at start; guarded by settingsMutex.
-    guint refusedBaudRate = 0;
     std::mutex stateMutex;
     State state;
+    chtgst::SettingWarnings warnings;
 };
 
 struct _GstTileServo {
@@ -214,29 +193,18 @@ ssize_t writeByte(int fd, std::uint8_t byte)
 
 } // namespace
 
-static void gst_tile_servo_warn_baud_rate(GstTileServo *self, guint rate, guint kept)
-{
-    GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
-        ("Ignoring baud-rate %u: not a standard rate; keeping %u.", rate, kept),
-        ("use %s", chtserial::standardRates()));
-}
-
 static gboolean gst_tile_servo_start(GstBaseSink *sink)
 {
     auto *self = GST_TILE_SERVO(sink);
     GstTileServoPrivate *priv = self->priv;
     std::string path;
     guint rate;
-    guint refused;
     {
         std::lock_guard<std::mutex> lock(priv->settingsMutex);
         path = priv->settings.device;
         rate = priv->settings.baudRate;
-        refused = priv->refusedBaudRate;
-        priv->refusedBaudRate = 0;
     }
-    if (refused)
-        gst_tile_servo_warn_baud_rate(self, refused, rate);
+    priv->warnings.postPending(GST_ELEMENT(self));
     if (path.empty()) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No serial device set."),
             ("set the device property to a tty, pty, FIFO or file path"));
@@ -401,73 +369,117 @@ static GstFlowReturn gst_tile_servo_render(GstBaseSink *sink, GstBuffer *buf)
     return GST_FLOW_OK;
 }
 
+namespace
+{
+
+using chtgst::PropertyRow;
+using chtgst::PropertyTable;
+namespace rows = chtgst::rows;
+
+// A State field read under stateMutex, for a counter row.
+template <typename F> auto stateRead(F field)
+{
+    return [field](GObject *e) {
+        GstTileServoPrivate *priv = GST_TILE_SERVO(e)->priv;
+        std::lock_guard<std::mutex> lock(priv->stateMutex);
+        return field(priv->state);
+    };
+}
+
+PropertyRow<Settings> lastRow(
+    const char *name, const char *nick, const char *blurb, gint max, gint (*field)(const State &))
+{
+    return rows::counterRow<Settings>(
+        name, nick, blurb,
+        [max](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_int(n, k, b, -1, max, -1, flags);
+        },
+        [field](GObject *e, GValue *v) { g_value_set_int(v, stateRead(field)(e)); });
+}
+
+const PropertyTable<Settings> &propertyTable()
+{
+    const auto rwReady = static_cast<GParamFlags>(
+        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
+    static const PropertyTable<Settings> table(
+        {
+            rows::stringRow<Settings>("device", "Device",
+                "Serial device to write to: a tty, a pseudo-terminal, a FIFO or a plain file",
+                CHT_FIELD(device))
+                .withFlags(rwReady),
+            chtgst::baudRateRow<Settings>(
+                "Line rate in bit/s, a standard rate from 1200 to 921600 (8N1, no flow control)",
+                CHT_FIELD(baudRate))
+                .withFlags(rwReady),
+            rows::intRow<Settings>("tiles-x", "Tiles across",
+                "Tile columns; odd counts have a centre tile (even: see docs)",
+                CHT_FIELD(servo.grid.tilesX), 1, 255),
+            rows::intRow<Settings>("tiles-y", "Tiles down",
+                "Tile rows; odd counts have a centre tile (even: see docs)",
+                CHT_FIELD(servo.grid.tilesY), 1, 255),
+            {"encoding", "Nibble encoding",
+                "How each deviation is packed into its 4 bits (saturating)",
+                [](const char *n, const char *k, const char *b, GParamFlags flags) {
+                    return g_param_spec_enum(n, k, b, gst_tile_servo_encoding_get_type(),
+                        fromCore(rows::defaults<Settings>().servo.encoding), flags);
+                },
+                [](Settings &s, const GValue *v, chtgst::Refusal *) {
+                    s.servo.encoding
+                        = toCore(static_cast<GstTileServoEncoding>(g_value_get_enum(v)));
+                    return true;
+                },
+                [](const Settings &s, GValue *v) {
+                    g_value_set_enum(v, fromCore(s.servo.encoding));
+                },
+                {}},
+            rows::boolRow<Settings>("invert-x", "Invert X", "Negate the horizontal deviation",
+                CHT_FIELD(servo.invertX)),
+            rows::boolRow<Settings>(
+                "invert-y", "Invert Y", "Negate the vertical deviation", CHT_FIELD(servo.invertY)),
+            rows::enumRow<Settings>("lost-action", "Lost action",
+                "What to send when no target is present", CHT_FIELD(lostAction),
+                gst_tile_servo_lost_action_get_type),
+            rows::uintRow<Settings>("lost-value", "Lost value", "Byte sent with lost-action=value",
+                CHT_FIELD(lostValue), 0, 255),
+            rows::uintRow<Settings>("target-id", "Target id",
+                "ROI id to follow; 0 = the lowest id present", CHT_FIELD(targetId), 0, G_MAXINT),
+            rows::stringRow<Settings>("roi-type", "ROI type",
+                "Only ROIs of this roi_type; empty = any", CHT_FIELD(roiType)),
+            rows::boolRow<Settings>("post-messages", "Post messages",
+                "Post a tileservo element message per byte", CHT_FIELD(postMessages)),
+            rows::uint64Counter<Settings>("bytes-written", "Bytes written", "Bytes the device took",
+                stateRead([](const State &st) { return st.written; })),
+            rows::uint64Counter<Settings>("bytes-dropped", "Bytes dropped",
+                "Bytes not written because the device was busy or gone",
+                stateRead([](const State &st) { return st.dropped; })),
+            lastRow("last-byte", "Last byte", "The last byte written; -1 = none yet", 255,
+                [](const State &st) { return st.lastByte; }),
+            lastRow("last-tile-x", "Last tile column",
+                "Tile column of the last frame's target; -1 = no target", 255,
+                [](const State &st) { return st.lastTileX; }),
+            lastRow("last-tile-y", "Last tile row",
+                "Tile row of the last frame's target; -1 = no target", 255,
+                [](const State &st) { return st.lastTileY; }),
+        },
+        1);
+    return table;
+}
+
+} // namespace
+
 static void gst_tile_servo_set_property(
     GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
 {
     auto *self = GST_TILE_SERVO(object);
-    if (prop_id == PROP_BAUD_RATE && !chtserial::isStandardRate(g_value_get_uint(value))) {
-        // gst-launch prints g_warning; an application also gets the warning message on the
-        // bus (at start when the element has no bus yet); the rate in force stays.
-        g_warning("tileservo: baud-rate %u refused: not a standard rate (use %s)",
-            g_value_get_uint(value), chtserial::standardRates());
-        guint kept;
-        {
-            std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-            kept = self->priv->settings.baudRate;
-        }
-        if (GstBus *bus = gst_element_get_bus(GST_ELEMENT(self))) {
-            gst_object_unref(bus);
-            gst_tile_servo_warn_baud_rate(self, g_value_get_uint(value), kept);
-        } else {
-            std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-            self->priv->refusedBaudRate = g_value_get_uint(value);
-        }
-        return;
-    }
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    Settings &s = self->priv->settings;
-    switch (prop_id) {
-    case PROP_DEVICE: {
-        const char *d = g_value_get_string(value);
-        s.device = d ? d : "";
+    GstTileServoPrivate *priv = self->priv;
+    chtgst::Refusal refusal;
+    switch (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)) {
+    case PropertyTable<Settings>::Set::Taken:
         break;
-    }
-    case PROP_BAUD_RATE:
-        s.baudRate = g_value_get_uint(value);
+    case PropertyTable<Settings>::Set::Refused:
+        priv->warnings.warn(GST_ELEMENT(self), refusal.text, refusal.detail);
         break;
-    case PROP_TILES_X:
-        s.servo.grid.tilesX = g_value_get_int(value);
-        break;
-    case PROP_TILES_Y:
-        s.servo.grid.tilesY = g_value_get_int(value);
-        break;
-    case PROP_ENCODING:
-        s.servo.encoding = toCore(static_cast<GstTileServoEncoding>(g_value_get_enum(value)));
-        break;
-    case PROP_INVERT_X:
-        s.servo.invertX = g_value_get_boolean(value);
-        break;
-    case PROP_INVERT_Y:
-        s.servo.invertY = g_value_get_boolean(value);
-        break;
-    case PROP_LOST_ACTION:
-        s.lostAction = static_cast<GstTileServoLostAction>(g_value_get_enum(value));
-        break;
-    case PROP_LOST_VALUE:
-        s.lostValue = g_value_get_uint(value);
-        break;
-    case PROP_TARGET_ID:
-        s.targetId = g_value_get_uint(value);
-        break;
-    case PROP_ROI_TYPE: {
-        const char *t = g_value_get_string(value);
-        s.roiType = t ? t : "";
-        break;
-    }
-    case PROP_POST_MESSAGES:
-        s.postMessages = g_value_get_boolean(value);
-        break;
-    default:
+    case PropertyTable<Settings>::Set::NotInTable:
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         break;
     }
@@ -476,80 +488,9 @@ static void gst_tile_servo_set_property(
 static void gst_tile_servo_get_property(
     GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
 {
-    auto *self = GST_TILE_SERVO(object);
-    GstTileServoPrivate *priv = self->priv;
-    switch (prop_id) {
-    case PROP_BYTES_WRITTEN: {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
-        g_value_set_uint64(value, priv->state.written);
-        return;
-    }
-    case PROP_BYTES_DROPPED: {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
-        g_value_set_uint64(value, priv->state.dropped);
-        return;
-    }
-    case PROP_LAST_BYTE: {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
-        g_value_set_int(value, priv->state.lastByte);
-        return;
-    }
-    case PROP_LAST_TILE_X: {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
-        g_value_set_int(value, priv->state.lastTileX);
-        return;
-    }
-    case PROP_LAST_TILE_Y: {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
-        g_value_set_int(value, priv->state.lastTileY);
-        return;
-    }
-    default:
-        break;
-    }
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
-    const Settings &s = priv->settings;
-    switch (prop_id) {
-    case PROP_DEVICE:
-        g_value_set_string(value, s.device.c_str());
-        break;
-    case PROP_BAUD_RATE:
-        g_value_set_uint(value, s.baudRate);
-        break;
-    case PROP_TILES_X:
-        g_value_set_int(value, s.servo.grid.tilesX);
-        break;
-    case PROP_TILES_Y:
-        g_value_set_int(value, s.servo.grid.tilesY);
-        break;
-    case PROP_ENCODING:
-        g_value_set_enum(value, fromCore(s.servo.encoding));
-        break;
-    case PROP_INVERT_X:
-        g_value_set_boolean(value, s.servo.invertX);
-        break;
-    case PROP_INVERT_Y:
-        g_value_set_boolean(value, s.servo.invertY);
-        break;
-    case PROP_LOST_ACTION:
-        g_value_set_enum(value, s.lostAction);
-        break;
-    case PROP_LOST_VALUE:
-        g_value_set_uint(value, s.lostValue);
-        break;
-    case PROP_TARGET_ID:
-        g_value_set_uint(value, s.targetId);
-        break;
-    case PROP_ROI_TYPE:
-        g_value_set_string(value, s.roiType.c_str());
-        break;
-    case PROP_POST_MESSAGES:
-        g_value_set_boolean(value, s.postMessages);
-        break;
-    default:
+    GstTileServoPrivate *priv = GST_TILE_SERVO(object)->priv;
+    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
 }
 
 static void gst_tile_servo_init(GstTileServo *self)
@@ -581,67 +522,9 @@ static void gst_tile_servo_class_init(GstTileServoClass *klass)
     gobject_class->get_property = gst_tile_servo_get_property;
     gobject_class->finalize = gst_tile_servo_finalize;
 
-    const auto rw = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
-    const auto rwReady = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
-    const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
-    g_object_class_install_property(gobject_class, PROP_DEVICE,
-        g_param_spec_string("device", "Device",
-            "Serial device to write to: a tty, a pseudo-terminal, a FIFO or a "
-            "plain file",
-            "", rwReady));
-    g_object_class_install_property(gobject_class, PROP_BAUD_RATE,
-        g_param_spec_uint("baud-rate", "Baud rate",
-            "Line rate in bit/s, a standard rate from 1200 to 921600 (8N1, no "
-            "flow control)",
-            1200, 921600, kDefaultBaudRate, rwReady));
-    g_object_class_install_property(gobject_class, PROP_TILES_X,
-        g_param_spec_int("tiles-x", "Tiles across",
-            "Tile columns; odd counts have a centre tile (even: see docs)", 1, 255, kDefaultTiles,
-            rw));
-    g_object_class_install_property(gobject_class, PROP_TILES_Y,
-        g_param_spec_int("tiles-y", "Tiles down",
-            "Tile rows; odd counts have a centre tile (even: see docs)", 1, 255, kDefaultTiles,
-            rw));
-    g_object_class_install_property(gobject_class, PROP_ENCODING,
-        g_param_spec_enum("encoding", "Nibble encoding",
-            "How each deviation is packed into its 4 bits (saturating)",
-            gst_tile_servo_encoding_get_type(), GST_TILE_SERVO_ENCODING_TWOS_COMPLEMENT, rw));
-    g_object_class_install_property(gobject_class, PROP_INVERT_X,
-        g_param_spec_boolean("invert-x", "Invert X", "Negate the horizontal deviation", FALSE, rw));
-    g_object_class_install_property(gobject_class, PROP_INVERT_Y,
-        g_param_spec_boolean("invert-y", "Invert Y", "Negate the vertical deviation", FALSE, rw));
-    g_object_class_install_property(gobject_class, PROP_LOST_ACTION,
-        g_param_spec_enum("lost-action", "Lost action", "What to send when no target is present",
-            gst_tile_servo_lost_action_get_type(), kDefaultLostAction, rw));
-    g_object_class_install_property(gobject_class, PROP_LOST_VALUE,
-        g_param_spec_uint("lost-value", "Lost value", "Byte sent with lost-action=value", 0, 255,
-            kDefaultLostValue, rw));
-    g_object_class_install_property(gobject_class, PROP_TARGET_ID,
-        g_param_spec_uint("target-id", "Target id", "ROI id to follow; 0 = the lowest id present",
-            0, G_MAXINT, 0, rw));
-    g_object_class_install_property(gobject_class, PROP_ROI_TYPE,
-        g_param_spec_string(
-            "roi-type", "ROI type", "Only ROIs of this roi_type; empty = any", "", rw));
-    g_object_class_install_property(gobject_class, PROP_POST_MESSAGES,
-        g_param_spec_boolean("post-messages", "Post messages",
-            "Post a tileservo element message per byte", kDefaultPostMessages, rw));
-    g_object_class_install_property(gobject_class, PROP_BYTES_WRITTEN,
-        g_param_spec_uint64(
-            "bytes-written", "Bytes written", "Bytes the device took", 0, G_MAXUINT64, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_BYTES_DROPPED,
-        g_param_spec_uint64("bytes-dropped", "Bytes dropped",
-            "Bytes not written because the device was busy or gone", 0, G_MAXUINT64, 0, ro));
-    g_object_class_install_property(gobject_class, PROP_LAST_BYTE,
-        g_param_spec_int(
-            "last-byte", "Last byte", "The last byte written; -1 = none yet", -1, 255, -1, ro));
-    g_object_class_install_property(gobject_class, PROP_LAST_TILE_X,
-        g_param_spec_int("last-tile-x", "Last tile column",
-            "Tile column of the last frame's target; -1 = no target", -1, 255, -1, ro));
-    g_object_class_install_property(gobject_class, PROP_LAST_TILE_Y,
-        g_param_spec_int("last-tile-y", "Last tile row",
-            "Tile row of the last frame's target; -1 = no target", -1, 255, -1, ro));
+    propertyTable().install(gobject_class,
+        static_cast<GParamFlags>(
+            G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING));
 
     gst_element_class_set_static_metadata(element_class, "Servo tile byte sink", "Sink/Device",
         "Writes the tracked target's image tile as one byte "

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "chtproperty.h"
 #include "chtroiwalk.h"
 #include "colorhisttrack/quantize.h"
 #include "colorhisttrack/tiles.h"
@@ -58,18 +59,6 @@ constexpr gboolean kDefaultDrawGrid = FALSE;
 constexpr double kDefaultAlpha = 1.0;
 constexpr GstWeightOverlayScale kDefaultScale = GST_WEIGHT_OVERLAY_SCALE_LINEAR;
 constexpr int kDefaultTiles = cht::kPaperTiles;
-
-enum {
-    PROP_0,
-    PROP_WEIGHT_REGION,
-    PROP_DRAW_BOXES,
-    PROP_DRAW_GRID,
-    PROP_ALPHA,
-    PROP_WEIGHT_SCALE,
-    PROP_TILES_X,
-    PROP_TILES_Y,
-    PROP_GRID_TARGET,
-};
 
 struct Settings {
     GstWeightOverlayRegion region = kDefaultRegion;
@@ -446,78 +435,61 @@ static GstFlowReturn gst_weight_overlay_transform_frame_ip(
     return GST_FLOW_OK;
 }
 
+namespace
+{
+
+using chtgst::PropertyTable;
+namespace rows = chtgst::rows;
+
+const PropertyTable<Settings> &propertyTable()
+{
+    static const PropertyTable<Settings> table(
+        {
+            rows::enumRow<Settings>("weight-region", "Weight region",
+                "Where pixels are replaced by their colour's weight as grey", CHT_FIELD(region),
+                gst_weight_overlay_region_get_type),
+            rows::boolRow<Settings>("draw-boxes", "Draw boxes",
+                "Draw each ROI with its id and confidence, in a colour per id",
+                CHT_FIELD(drawBoxes)),
+            rows::boolRow<Settings>("draw-grid", "Draw grid",
+                "Draw the servo tile grid and the grid target's tile (Fig. 7)",
+                CHT_FIELD(drawGrid)),
+            rows::doubleRow<Settings>("alpha", "Alpha",
+                "Opacity of the weight view: 1 replaces the picture, 0 leaves it", CHT_FIELD(alpha),
+                0.0, 1.0),
+            rows::enumRow<Settings>("weight-scale", "Weight scale",
+                "How a weight becomes a grey value", CHT_FIELD(scale),
+                gst_weight_overlay_scale_get_type),
+            rows::intRow<Settings>("tiles-x", "Tiles across",
+                "Grid columns (as tileservo's tiles-x)", CHT_FIELD(tilesX), 1, 255),
+            rows::intRow<Settings>("tiles-y", "Tiles down", "Grid rows (as tileservo's tiles-y)",
+                CHT_FIELD(tilesY), 1, 255),
+            rows::uintRow<Settings>("grid-target", "Grid target",
+                "Target id whose tile the grid highlights; 0 = the lowest id present",
+                CHT_FIELD(gridTarget), 0, G_MAXUINT),
+        },
+        1);
+    return table;
+}
+
+} // namespace
+
 static void gst_weight_overlay_set_property(
     GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
 {
-    auto *self = GST_WEIGHT_OVERLAY(object);
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    Settings &s = self->priv->settings;
-    switch (prop_id) {
-    case PROP_WEIGHT_REGION:
-        s.region = static_cast<GstWeightOverlayRegion>(g_value_get_enum(value));
-        break;
-    case PROP_DRAW_BOXES:
-        s.drawBoxes = g_value_get_boolean(value);
-        break;
-    case PROP_DRAW_GRID:
-        s.drawGrid = g_value_get_boolean(value);
-        break;
-    case PROP_ALPHA:
-        s.alpha = g_value_get_double(value);
-        break;
-    case PROP_WEIGHT_SCALE:
-        s.scale = static_cast<GstWeightOverlayScale>(g_value_get_enum(value));
-        break;
-    case PROP_TILES_X:
-        s.tilesX = g_value_get_int(value);
-        break;
-    case PROP_TILES_Y:
-        s.tilesY = g_value_get_int(value);
-        break;
-    case PROP_GRID_TARGET:
-        s.gridTarget = g_value_get_uint(value);
-        break;
-    default:
+    GstWeightOverlayPrivate *priv = GST_WEIGHT_OVERLAY(object)->priv;
+    chtgst::Refusal refusal; // no row refuses
+    if (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
+        == PropertyTable<Settings>::Set::NotInTable)
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
 }
 
 static void gst_weight_overlay_get_property(
     GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
 {
-    auto *self = GST_WEIGHT_OVERLAY(object);
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    const Settings &s = self->priv->settings;
-    switch (prop_id) {
-    case PROP_WEIGHT_REGION:
-        g_value_set_enum(value, s.region);
-        break;
-    case PROP_DRAW_BOXES:
-        g_value_set_boolean(value, s.drawBoxes);
-        break;
-    case PROP_DRAW_GRID:
-        g_value_set_boolean(value, s.drawGrid);
-        break;
-    case PROP_ALPHA:
-        g_value_set_double(value, s.alpha);
-        break;
-    case PROP_WEIGHT_SCALE:
-        g_value_set_enum(value, s.scale);
-        break;
-    case PROP_TILES_X:
-        g_value_set_int(value, s.tilesX);
-        break;
-    case PROP_TILES_Y:
-        g_value_set_int(value, s.tilesY);
-        break;
-    case PROP_GRID_TARGET:
-        g_value_set_uint(value, s.gridTarget);
-        break;
-    default:
+    GstWeightOverlayPrivate *priv = GST_WEIGHT_OVERLAY(object)->priv;
+    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
 }
 
 static void gst_weight_overlay_init(GstWeightOverlay *self)
@@ -545,35 +517,9 @@ static void gst_weight_overlay_class_init(GstWeightOverlayClass *klass)
     gobject_class->get_property = gst_weight_overlay_get_property;
     gobject_class->finalize = gst_weight_overlay_finalize;
 
-    const auto rw = static_cast<GParamFlags>(
-        G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
-    g_object_class_install_property(gobject_class, PROP_WEIGHT_REGION,
-        g_param_spec_enum("weight-region", "Weight region",
-            "Where pixels are replaced by their colour's weight as grey",
-            gst_weight_overlay_region_get_type(), kDefaultRegion, rw));
-    g_object_class_install_property(gobject_class, PROP_DRAW_BOXES,
-        g_param_spec_boolean("draw-boxes", "Draw boxes",
-            "Draw each ROI with its id and confidence, in a colour per id", kDefaultDrawBoxes, rw));
-    g_object_class_install_property(gobject_class, PROP_DRAW_GRID,
-        g_param_spec_boolean("draw-grid", "Draw grid",
-            "Draw the servo tile grid and the grid target's tile (Fig. 7)", kDefaultDrawGrid, rw));
-    g_object_class_install_property(gobject_class, PROP_ALPHA,
-        g_param_spec_double("alpha", "Alpha",
-            "Opacity of the weight view: 1 replaces the picture, 0 leaves it", 0.0, 1.0,
-            kDefaultAlpha, rw));
-    g_object_class_install_property(gobject_class, PROP_WEIGHT_SCALE,
-        g_param_spec_enum("weight-scale", "Weight scale", "How a weight becomes a grey value",
-            gst_weight_overlay_scale_get_type(), kDefaultScale, rw));
-    g_object_class_install_property(gobject_class, PROP_TILES_X,
-        g_param_spec_int("tiles-x", "Tiles across", "Grid columns (as tileservo's tiles-x)", 1, 255,
-            kDefaultTiles, rw));
-    g_object_class_install_property(gobject_class, PROP_TILES_Y,
-        g_param_spec_int("tiles-y", "Tiles down", "Grid rows (as tileservo's tiles-y)", 1, 255,
-            kDefaultTiles, rw));
-    g_object_class_install_property(gobject_class, PROP_GRID_TARGET,
-        g_param_spec_uint("grid-target", "Grid target",
-            "Target id whose tile the grid highlights; 0 = the lowest id present", 0, G_MAXUINT, 0,
-            rw));
+    propertyTable().install(gobject_class,
+        static_cast<GParamFlags>(
+            G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING));
 
     gst_element_class_set_static_metadata(element_class, "Colour fingerprint overlay",
         "Filter/Effect/Video",

@@ -236,9 +236,8 @@ TEST(TileServo, BaudRateRefusedBeforeThereIsABusWarnsAtStart)
     BusWatch bus(servo);
     EXPECT_EQ(bus.warningsContaining("12345"), 0);
     ASSERT_NE(gst_element_set_state(servo, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
-    EXPECT_EQ(bus.warningsContaining("Ignoring baud-rate 12345: not a standard rate; keeping "
-                                     "115200"),
-        1);
+    EXPECT_EQ(
+        bus.warningsContaining("baud-rate 12345 refused: not a standard rate; keeping 115200"), 1);
     gst_element_set_state(servo, GST_STATE_NULL);
     gst_object_unref(servo);
     std::filesystem::remove(file);

@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// One way to declare an element's properties: a table of rows over the element's Settings,
+// from which the GObject properties are installed, set and read. A row names the property,
+// builds its GParamSpec (range and default, the default read from Settings{}), writes a GValue
+// into a Settings (or refuses it, saying why) and reads one out. Read-only counter rows read
+// from the element itself. Every element of the project declares its properties this way.
+#pragma once
+
+#include <glib-object.h>
+
+#include <functional>
+#include <mutex>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace chtgst
+{
+
+// The Settings field a row reads and writes (const or not), as a captureless lambda.
+#define CHT_FIELD(path)                                                                            \
+    [](auto &s) -> auto &                                                                          \
+    {                                                                                              \
+        return s.path;                                                                             \
+    }
+
+// Why a value was refused: the warning's text, and its detail (what would be taken).
+struct Refusal {
+    std::string text, detail;
+};
+
+template <typename S> struct PropertyRow {
+    const char *name;
+    const char *nick;
+    const char *blurb;
+    std::function<GParamSpec *(
+        const char *name, const char *nick, const char *blurb, GParamFlags flags)>
+        spec;
+    // Writes the value into the settings; returns false, saying why in `refusal`, when the
+    // value is refused (the settings keep theirs). Empty for a read-only row.
+    std::function<bool(S &settings, const GValue *value, Refusal *refusal)> set;
+    // Reads the value out of the settings. Empty for a write-only or a counter row.
+    std::function<void(const S &settings, GValue *value)> get;
+    // A counter row's reading, from the element (not from the settings, no settings lock).
+    std::function<void(GObject *element, GValue *value)> read;
+    // The row's flags; 0 = the flags the table is installed with.
+    GParamFlags flags = static_cast<GParamFlags>(0);
+
+    // The same row with flags of its own (for example writable in READY only).
+    PropertyRow withFlags(GParamFlags f) &&
+    {
+        flags = f;
+        return std::move(*this);
+    }
+};
+
+// The flags of a read-only counter.
+inline constexpr GParamFlags kCounterFlags
+    = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+
+template <typename S> class PropertyTable
+{
+public:
+    // Row i gets property id firstId + i.
+    PropertyTable(std::vector<PropertyRow<S>> rows, guint firstId)
+        : rows_(std::move(rows))
+        , firstId_(firstId)
+    {
+    }
+
+    // Installs every row with `flags` where the row has none of its own.
+    void install(GObjectClass *klass, GParamFlags flags) const
+    {
+        for (std::size_t i = 0; i < rows_.size(); ++i) {
+            const PropertyRow<S> &row = rows_[i];
+            g_object_class_install_property(klass, firstId_ + static_cast<guint>(i),
+                row.spec(row.name, row.nick, row.blurb, row.flags ? row.flags : flags));
+        }
+    }
+
+    // The row of property `id`, or nullptr when the table does not hold it.
+    const PropertyRow<S> *row(guint id) const
+    {
+        if (id < firstId_ || id - firstId_ >= rows_.size())
+            return nullptr;
+        return &rows_[id - firstId_];
+    }
+
+    enum class Set { Taken, Refused, NotInTable };
+
+    // set_property: writes the value through its row under `mutex`.
+    template <typename Mutex>
+    Set set(guint id, S &settings, Mutex &mutex, const GValue *value, Refusal *refusal) const
+    {
+        const PropertyRow<S> *r = row(id);
+        if (!r || !r->set)
+            return Set::NotInTable;
+        std::lock_guard<Mutex> lock(mutex);
+        return r->set(settings, value, refusal) ? Set::Taken : Set::Refused;
+    }
+
+    // get_property: a counter from the element, a setting under `mutex`; false when the table
+    // does not hold a readable row of that id.
+    template <typename Mutex>
+    bool get(guint id, const S &settings, Mutex &mutex, GObject *element, GValue *value) const
+    {
+        const PropertyRow<S> *r = row(id);
+        if (r && r->read) {
+            r->read(element, value);
+            return true;
+        }
+        if (!r || !r->get)
+            return false;
+        std::lock_guard<Mutex> lock(mutex);
+        r->get(settings, value);
+        return true;
+    }
+
+    const std::vector<PropertyRow<S>> &rows() const { return rows_; }
+    // The first id after the table's.
+    guint endId() const { return firstId_ + static_cast<guint>(rows_.size()); }
+
+private:
+    std::vector<PropertyRow<S>> rows_;
+    guint firstId_;
+};
+
+namespace rows
+{
+
+template <typename S> const S &defaults()
+{
+    static const S d{};
+    return d;
+}
+
+template <typename S, typename F>
+using FieldType = std::remove_reference_t<decltype(std::declval<F>()(std::declval<S &>()))>;
+
+// A gint property over an integer field.
+template <typename S, typename F>
+PropertyRow<S> intRow(
+    const char *name, const char *nick, const char *blurb, F field, gint min, gint max)
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_int(
+                n, k, b, min, max, static_cast<gint>(field(defaults<S>())), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = static_cast<FieldType<S, F>>(g_value_get_int(v));
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_int(v, static_cast<gint>(field(s))); }, {}};
+}
+
+// A guint property over an integer field.
+template <typename S, typename F>
+PropertyRow<S> uintRow(
+    const char *name, const char *nick, const char *blurb, F field, guint min, guint max)
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_uint(
+                n, k, b, min, max, static_cast<guint>(field(defaults<S>())), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = static_cast<FieldType<S, F>>(g_value_get_uint(v));
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_uint(v, static_cast<guint>(field(s))); }, {}};
+}
+
+template <typename S, typename F>
+PropertyRow<S> doubleRow(
+    const char *name, const char *nick, const char *blurb, F field, gdouble min, gdouble max)
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_double(n, k, b, min, max, field(defaults<S>()), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = g_value_get_double(v);
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_double(v, field(s)); }, {}};
+}
+
+template <typename S, typename F>
+PropertyRow<S> boolRow(const char *name, const char *nick, const char *blurb, F field)
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_boolean(n, k, b, field(defaults<S>()) ? TRUE : FALSE, flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = g_value_get_boolean(v) != FALSE;
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_boolean(v, field(s) ? TRUE : FALSE); }, {}};
+}
+
+// What a string row does with an empty or NULL value.
+enum class Empty { IsEmpty, IsDefault };
+
+// A std::string property.
+template <typename S, typename F>
+PropertyRow<S> stringRow(
+    const char *name, const char *nick, const char *blurb, F field, Empty empty = Empty::IsEmpty)
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_string(n, k, b, field(defaults<S>()).c_str(), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            const char *text = g_value_get_string(v);
+            field(s) = text && *text        ? std::string(text)
+                : empty == Empty::IsDefault ? field(defaults<S>())
+                                            : std::string();
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_string(v, field(s).c_str()); }, {}};
+}
+
+// A string property parsed on the way in: `take(settings, text, refusal)` stores the text (and
+// what it means) or refuses it; `show(settings)` is what reads back (nullptr: write-only).
+template <typename S>
+PropertyRow<S> parsedStringRow(const char *name, const char *nick, const char *blurb,
+    const char *defaultText, std::function<bool(S &, const std::string &, Refusal *)> take,
+    std::function<std::string(const S &)> show)
+{
+    PropertyRow<S> row{name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_string(n, k, b, defaultText, flags);
+        },
+        [=](S &s, const GValue *v, Refusal *refusal) {
+            const char *text = g_value_get_string(v);
+            return take(s, text ? text : "", refusal);
+        },
+        {}, {}};
+    if (show)
+        row.get = [=](const S &s, GValue *v) { g_value_set_string(v, show(s).c_str()); };
+    return row;
+}
+
+// An enum property whose GEnum values equal the field's.
+template <typename S, typename F>
+PropertyRow<S> enumRow(
+    const char *name, const char *nick, const char *blurb, F field, GType (*type)())
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_enum(
+                n, k, b, type(), static_cast<gint>(field(defaults<S>())), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = static_cast<FieldType<S, F>>(g_value_get_enum(v));
+            return true;
+        },
+        [=](const S &s, GValue *v) { g_value_set_enum(v, static_cast<gint>(field(s))); }, {}};
+}
+
+// A read-only counter: `spec` builds its GParamSpec (with kCounterFlags), `read` fills the
+// value from the element.
+template <typename S>
+PropertyRow<S> counterRow(const char *name, const char *nick, const char *blurb,
+    std::function<GParamSpec *(const char *, const char *, const char *, GParamFlags)> spec,
+    std::function<void(GObject *, GValue *)> read)
+{
+    PropertyRow<S> row{name, nick, blurb, std::move(spec), {}, {}, std::move(read)};
+    row.flags = kCounterFlags;
+    return row;
+}
+
+// A guint64 counter from 0.
+template <typename S>
+PropertyRow<S> uint64Counter(
+    const char *name, const char *nick, const char *blurb, std::function<guint64(GObject *)> read)
+{
+    return counterRow<S>(
+        name, nick, blurb,
+        [](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return g_param_spec_uint64(n, k, b, 0, G_MAXUINT64, 0, flags);
+        },
+        [read](GObject *e, GValue *v) { g_value_set_uint64(v, read(e)); });
+}
+
+} // namespace rows
+
+} // namespace chtgst
