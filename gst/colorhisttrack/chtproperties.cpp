@@ -5,56 +5,31 @@
 
 #include <type_traits>
 
+#include "chtenumtype.h"
 #include "colorhisttrack/weights.h"
 #include "gstchtfingerprintmeta.h"
 
 // The element's enum types live with the table that uses them. Only the plugin module links
 // this file (the tests read the table through the element), so each is registered once.
-GType gst_color_hist_track_method_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[]
-        = {{GST_COLOR_HIST_TRACK_METHOD_EXHAUSTIVE, "Exhaustive search over {-m..m}^2 (exact)",
-               "exhaustive"},
-            {GST_COLOR_HIST_TRACK_METHOD_PARTICLE,
-                "Particle filter over the displacement (smooth, slow motion)", "particle"},
-            {GST_COLOR_HIST_TRACK_METHOD_AUTO,
-                "Particle filter while the target is slower than auto-max-speed, else exhaustive",
-                "auto"},
-            {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstColorHistTrackMethod", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_color_hist_track_method_get_type, "GstColorHistTrackMethod",
+    {GST_COLOR_HIST_TRACK_METHOD_EXHAUSTIVE, "Exhaustive search over {-m..m}^2 (exact)",
+        "exhaustive"},
+    {GST_COLOR_HIST_TRACK_METHOD_PARTICLE,
+        "Particle filter over the displacement (smooth, slow motion)", "particle"},
+    {GST_COLOR_HIST_TRACK_METHOD_AUTO,
+        "Particle filter while the target is slower than auto-max-speed, else exhaustive", "auto"})
 
-GType gst_color_hist_track_updates_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[] = {
-        {GST_COLOR_HIST_TRACK_UPDATES_EVERY_FRAME, "Post a message for every frame", "every-frame"},
-        {GST_COLOR_HIST_TRACK_UPDATES_ON_CHANGE,
-            "Post a message when a target appears, is lost, is regained or is dropped",
-            "on-change"},
-        {GST_COLOR_HIST_TRACK_UPDATES_NONE, "Post no per-frame messages", "none"},
-        {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstColorHistTrackUpdates", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_color_hist_track_updates_get_type, "GstColorHistTrackUpdates",
+    {GST_COLOR_HIST_TRACK_UPDATES_EVERY_FRAME, "Post a message for every frame", "every-frame"},
+    {GST_COLOR_HIST_TRACK_UPDATES_ON_CHANGE,
+        "Post a message when a target appears, is lost, is regained or is dropped", "on-change"},
+    {GST_COLOR_HIST_TRACK_UPDATES_NONE, "Post no per-frame messages", "none"})
 
-GType gst_cht_color_space_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[]
-        = {{GST_CHT_COLOR_SPACE_RGB, "RGB (the paper's choice)", "rgb"},
-            {GST_CHT_COLOR_SPACE_HSV, "HSV, hue over the full circle", "hsv"},
-            {GST_CHT_COLOR_SPACE_LAB, "CIE L*a*b* (D65)", "lab"},
-            {GST_CHT_COLOR_SPACE_YUV, "YUV, BT.601 (native for I420 and NV12)", "yuv"},
-            {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstChtColorSpace", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_cht_color_space_get_type, "GstChtColorSpace",
+    {GST_CHT_COLOR_SPACE_RGB, "RGB (the paper's choice)", "rgb"},
+    {GST_CHT_COLOR_SPACE_HSV, "HSV, hue over the full circle", "hsv"},
+    {GST_CHT_COLOR_SPACE_LAB, "CIE L*a*b* (D65)", "lab"},
+    {GST_CHT_COLOR_SPACE_YUV, "YUV, BT.601 (native for I420 and NV12)", "yuv"})
 
 namespace chtgst
 {

@@ -6,7 +6,7 @@
 // from the element itself. Every element of the project declares its properties this way.
 #pragma once
 
-#include <glib-object.h>
+#include <gst/gst.h>
 
 #include <functional>
 #include <mutex>
@@ -138,53 +138,46 @@ template <typename S> const S &defaults()
 template <typename S, typename F>
 using FieldType = std::remove_reference_t<decltype(std::declval<F>()(std::declval<S &>()))>;
 
-// A gint property over an integer field.
+// A number property (gint, guint or gdouble) over a field of any arithmetic type: `spec` is
+// g_param_spec_int/uint/double, `read` and `write` the GValue's accessors of T.
+template <typename S, typename T, typename F>
+PropertyRow<S> numberRow(const char *name, const char *nick, const char *blurb, F field, T min,
+    T max, GParamSpec *(*spec)(const char *, const char *, const char *, T, T, T, GParamFlags),
+    T (*read)(const GValue *), void (*write)(GValue *, T))
+{
+    return {name, nick, blurb,
+        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
+            return spec(n, k, b, min, max, static_cast<T>(field(defaults<S>())), flags);
+        },
+        [=](S &s, const GValue *v, Refusal *) {
+            field(s) = static_cast<FieldType<S, F>>(read(v));
+            return true;
+        },
+        [=](const S &s, GValue *v) { write(v, static_cast<T>(field(s))); }, {}};
+}
+
 template <typename S, typename F>
 PropertyRow<S> intRow(
     const char *name, const char *nick, const char *blurb, F field, gint min, gint max)
 {
-    return {name, nick, blurb,
-        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
-            return g_param_spec_int(
-                n, k, b, min, max, static_cast<gint>(field(defaults<S>())), flags);
-        },
-        [=](S &s, const GValue *v, Refusal *) {
-            field(s) = static_cast<FieldType<S, F>>(g_value_get_int(v));
-            return true;
-        },
-        [=](const S &s, GValue *v) { g_value_set_int(v, static_cast<gint>(field(s))); }, {}};
+    return numberRow<S, gint>(
+        name, nick, blurb, field, min, max, g_param_spec_int, g_value_get_int, g_value_set_int);
 }
 
-// A guint property over an integer field.
 template <typename S, typename F>
 PropertyRow<S> uintRow(
     const char *name, const char *nick, const char *blurb, F field, guint min, guint max)
 {
-    return {name, nick, blurb,
-        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
-            return g_param_spec_uint(
-                n, k, b, min, max, static_cast<guint>(field(defaults<S>())), flags);
-        },
-        [=](S &s, const GValue *v, Refusal *) {
-            field(s) = static_cast<FieldType<S, F>>(g_value_get_uint(v));
-            return true;
-        },
-        [=](const S &s, GValue *v) { g_value_set_uint(v, static_cast<guint>(field(s))); }, {}};
+    return numberRow<S, guint>(
+        name, nick, blurb, field, min, max, g_param_spec_uint, g_value_get_uint, g_value_set_uint);
 }
 
 template <typename S, typename F>
 PropertyRow<S> doubleRow(
     const char *name, const char *nick, const char *blurb, F field, gdouble min, gdouble max)
 {
-    return {name, nick, blurb,
-        [=](const char *n, const char *k, const char *b, GParamFlags flags) {
-            return g_param_spec_double(n, k, b, min, max, field(defaults<S>()), flags);
-        },
-        [=](S &s, const GValue *v, Refusal *) {
-            field(s) = g_value_get_double(v);
-            return true;
-        },
-        [=](const S &s, GValue *v) { g_value_set_double(v, field(s)); }, {}};
+    return numberRow<S, gdouble>(name, nick, blurb, field, min, max, g_param_spec_double,
+        g_value_get_double, g_value_set_double);
 }
 
 template <typename S, typename F>
@@ -287,5 +280,44 @@ PropertyRow<S> uint64Counter(
 }
 
 } // namespace rows
+
+// An element's set_property and get_property when every property is its table's:
+//   gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
+// `privOf(object)` is the element's private struct, with `settings` and `settingsMutex`, and
+// `warnings` (a SettingWarnings) where a row may refuse a value: a refused value is warned
+// about there; an id the table does not hold is GLib's invalid-property warning.
+template <typename P, typename = void> struct HasWarnings : std::false_type {
+};
+template <typename P>
+struct HasWarnings<P, std::void_t<decltype(std::declval<P &>().warnings)>> : std::true_type {
+};
+
+template <auto table, auto privOf>
+void setProperty(GObject *object, guint id, const GValue *value, GParamSpec *pspec)
+{
+    auto *priv = privOf(object);
+    using Priv = std::remove_pointer_t<decltype(priv)>;
+    Refusal refusal;
+    using Set = typename std::remove_reference_t<decltype(table())>::Set;
+    switch (table().set(id, priv->settings, priv->settingsMutex, value, &refusal)) {
+    case Set::Taken:
+        break;
+    case Set::Refused:
+        if constexpr (HasWarnings<Priv>::value)
+            priv->warnings.warn(GST_ELEMENT(object), refusal.text, refusal.detail);
+        break;
+    case Set::NotInTable:
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+        break;
+    }
+}
+
+template <auto table, auto privOf>
+void getProperty(GObject *object, guint id, GValue *value, GParamSpec *pspec)
+{
+    auto *priv = privOf(object);
+    if (!table().get(id, priv->settings, priv->settingsMutex, object, value))
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+}
 
 } // namespace chtgst

@@ -29,8 +29,11 @@ const char *elementName(GstElement *element)
 void post(GstElement *element, const std::string &text, const std::string &detail)
 {
     GST_WARNING_OBJECT(element, "%s", text.c_str());
-    GST_ELEMENT_WARNING(element, RESOURCE, SETTINGS, ("%s", text.c_str()),
-        ("%s", detail.empty() ? text.c_str() : detail.c_str()));
+    if (detail.empty())
+        GST_ELEMENT_WARNING(element, RESOURCE, SETTINGS, ("%s", text.c_str()), (nullptr));
+    else
+        GST_ELEMENT_WARNING(
+            element, RESOURCE, SETTINGS, ("%s", text.c_str()), ("%s", detail.c_str()));
 }
 
 } // namespace

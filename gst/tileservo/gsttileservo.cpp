@@ -41,6 +41,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "chtenumtype.h"
 #include "chtproperty.h"
 #include "chtroiwalk.h"
 #include "chtserial.h"
@@ -112,31 +113,16 @@ struct _GstTileServo {
 G_DEFINE_TYPE(GstTileServo, gst_tile_servo, GST_TYPE_BASE_SINK)
 GST_ELEMENT_REGISTER_DEFINE(tileservo, "tileservo", GST_RANK_NONE, GST_TYPE_TILE_SERVO)
 
-GType gst_tile_servo_encoding_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[] = {
-        {GST_TILE_SERVO_ENCODING_TWOS_COMPLEMENT, "Two's complement, -8..7", "twos-complement"},
-        {GST_TILE_SERVO_ENCODING_SIGN_MAGNITUDE, "Sign bit and magnitude, -7..7", "sign-magnitude"},
-        {GST_TILE_SERVO_ENCODING_OFFSET, "Deviation + 7 (the tile index for 15 tiles), -7..8",
-            "offset"},
-        {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstTileServoEncoding", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_tile_servo_encoding_get_type, "GstTileServoEncoding",
+    {GST_TILE_SERVO_ENCODING_TWOS_COMPLEMENT, "Two's complement, -8..7", "twos-complement"},
+    {GST_TILE_SERVO_ENCODING_SIGN_MAGNITUDE, "Sign bit and magnitude, -7..7", "sign-magnitude"},
+    {GST_TILE_SERVO_ENCODING_OFFSET, "Deviation + 7 (the tile index for 15 tiles), -7..8",
+        "offset"})
 
-GType gst_tile_servo_lost_action_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[]
-        = {{GST_TILE_SERVO_LOST_CENTRE, "Send the centre (neutral) byte", "centre"},
-            {GST_TILE_SERVO_LOST_VALUE, "Send lost-value", "value"},
-            {GST_TILE_SERVO_LOST_NOTHING, "Send nothing", "nothing"}, {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstTileServoLostAction", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_tile_servo_lost_action_get_type, "GstTileServoLostAction",
+    {GST_TILE_SERVO_LOST_CENTRE, "Send the centre (neutral) byte", "centre"},
+    {GST_TILE_SERVO_LOST_VALUE, "Send lost-value", "value"},
+    {GST_TILE_SERVO_LOST_NOTHING, "Send nothing", "nothing"})
 
 namespace
 {
@@ -467,30 +453,9 @@ const PropertyTable<Settings> &propertyTable()
 
 } // namespace
 
-static void gst_tile_servo_set_property(
-    GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
+static GstTileServoPrivate *privOf(GObject *object)
 {
-    auto *self = GST_TILE_SERVO(object);
-    GstTileServoPrivate *priv = self->priv;
-    chtgst::Refusal refusal;
-    switch (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)) {
-    case PropertyTable<Settings>::Set::Taken:
-        break;
-    case PropertyTable<Settings>::Set::Refused:
-        priv->warnings.warn(GST_ELEMENT(self), refusal.text, refusal.detail);
-        break;
-    case PropertyTable<Settings>::Set::NotInTable:
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
-}
-
-static void gst_tile_servo_get_property(
-    GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
-{
-    GstTileServoPrivate *priv = GST_TILE_SERVO(object)->priv;
-    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    return GST_TILE_SERVO(object)->priv;
 }
 
 static void gst_tile_servo_init(GstTileServo *self)
@@ -518,8 +483,8 @@ static void gst_tile_servo_class_init(GstTileServoClass *klass)
     GstBaseSinkClass *sink_class = GST_BASE_SINK_CLASS(klass);
 
     GST_DEBUG_CATEGORY_INIT(gst_tile_servo_debug, "tileservo", 0, "servo tile byte sink");
-    gobject_class->set_property = gst_tile_servo_set_property;
-    gobject_class->get_property = gst_tile_servo_get_property;
+    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
+    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_tile_servo_finalize;
 
     propertyTable().install(gobject_class,
