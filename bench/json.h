@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // A small JSON value for chtbench's results file: objects keep their insertion order, numbers
-// that are not finite are written as null.
+// that are not finite are written as null. Strings and numbers are written by the project's one
+// JSON writer (gst/common/chtjson.h), which chtmetapublish uses too.
 #pragma once
 
-#include <cmath>
-#include <cstdio>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "chtjson.h"
 
 namespace chtbench
 {
@@ -104,15 +105,11 @@ public:
         case Type::Bool:
             out << (number_ != 0 ? "true" : "false");
             break;
-        case Type::Number:
-            if (!std::isfinite(number_)) {
-                out << "null";
-            } else {
-                char buf[32];
-                std::snprintf(buf, sizeof buf, "%.6g", number_);
-                out << buf;
-            }
-            break;
+        case Type::Number: {
+            std::string text;
+            chtjson::appendNumber(text, number_, chtjson::Digits::Significant6);
+            out << text;
+        } break;
         case Type::String:
             writeString(out, string_);
             break;
@@ -147,20 +144,9 @@ public:
 private:
     static void writeString(std::ostream &out, const std::string &s)
     {
-        out << '"';
-        for (char c : s) {
-            if (c == '"' || c == '\\')
-                out << '\\' << c;
-            else if (c == '\n')
-                out << "\\n";
-            else if (static_cast<unsigned char>(c) < 0x20) {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                out << buf;
-            } else
-                out << c;
-        }
-        out << '"';
+        std::string text;
+        chtjson::appendString(text, s);
+        out << text;
     }
 
     Type type_ = Type::Null;

@@ -24,6 +24,8 @@ if has_tracking and build_gst
       '-DCHTBENCH_REGISTRY="@0@"'.format(meson.current_build_dir() / 'registry.bin'),
       '-DCHTBENCH_PLOTS="@0@"'.format(meson.current_source_dir() / 'plots.py'),
     ],
+    # json.h writes its values with gst/common/chtjson.h (standard C++ only), as chtmetapublish.
+    include_directories : include_directories('../gst/common'),
     dependencies : [metrics_dep, synth_dep, bench_opencv, thread_dep, gst_dep, gstvideo_dep,
       gstapp_bench_dep])
 endif

@@ -37,9 +37,14 @@ gio_dep = dependency('gio-2.0')
 # plugin.cpp) needs no OpenCV at run time; chtoverlay (weightoverlay) draws with OpenCV.
 plugin_sources = [files('plugin.cpp'), colorhisttrack_sources, tileservo_sources,
   metapublish_sources, mavlinkcamera_sources]
+# The plugins' origin (gst-inspect-1.0's "Origin URL"), in one place: the project's home. It has
+# no public one yet (README and debian/control name none), so GStreamer's own words for that
+# rather than the address of the institute whose paper it implements; set it here once it has.
+plugin_origin = 'Unknown package origin'
 plugin_cpp_args = [
   '-DPACKAGE_VERSION="@0@"'.format(meson.project_version()),
   '-DPACKAGE="colorhisttrack"',
+  '-DPACKAGE_ORIGIN="@0@"'.format(plugin_origin),
 ]
 gstcolorhisttrack = library('gstcolorhisttrack', plugin_sources,
   cpp_args : plugin_cpp_args,

@@ -21,7 +21,4 @@ static gboolean plugin_init(GstPlugin *plugin)
 GST_PLUGIN_DEFINE(GST_VERSION_MAJOR, GST_VERSION_MINOR, colorhisttrack,
     "Colour-histogram object tracking (Mueller & Mueller) with servo and metadata "
     "elements",
-    plugin_init, PACKAGE_VERSION, "LGPL", "colorhisttrack",
-    // The project has no public home yet: the origin is the institute whose method the
-    // plugin implements (Mueller & Mueller, Fraunhofer IOSB), a real page that describes it.
-    "https://www.iosb.fraunhofer.de/")
+    plugin_init, PACKAGE_VERSION, "LGPL", "colorhisttrack", PACKAGE_ORIGIN)

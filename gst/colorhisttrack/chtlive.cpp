@@ -6,25 +6,12 @@
 #include <chrono>
 #include <cmath>
 
-GST_DEBUG_CATEGORY_STATIC(cht_live_debug);
-#define GST_CAT_DEFAULT cht_live_debug
+#include "chtdebug.h"
+
+#define GST_CAT_DEFAULT cht_debug
 
 namespace chtgst
 {
-
-namespace
-{
-
-void initDebug()
-{
-    static gsize done = 0;
-    if (g_once_init_enter(&done)) {
-        GST_DEBUG_CATEGORY_INIT(cht_live_debug, "colorhisttrack", 0, "colour-histogram tracker");
-        g_once_init_leave(&done, 1);
-    }
-}
-
-} // namespace
 
 void LiveGuard::reset()
 {
@@ -39,7 +26,7 @@ bool LiveGuard::onBuffer(GstBaseTransform *trans)
 {
     if (checked_)
         return live_;
-    initDebug();
+    initDebugCategory();
     checked_ = true;
     GstQuery *query = gst_query_new_latency();
     gboolean live = FALSE;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "chtroiwalk.h"
+#include "chtstate.h"
 #include "colorhisttrack/boxlist.h"
 #include "gstchtfingerprintmeta.h"
 #include "gstchttrackmeta.h"
@@ -78,7 +79,7 @@ void setRoiParams(GstVideoRegionOfInterestMeta *roi, const cht::TargetReport &r,
         gst_video_region_of_interest_meta_add_param(roi, p);
     }
     gst_structure_set(p, "id", G_TYPE_UINT, r.id, "state", G_TYPE_STRING,
-        cht::targetStateName(r.state), "label", G_TYPE_STRING, label.c_str(), "confidence",
+        chtgst::trackStateName(r.state), "label", G_TYPE_STRING, label.c_str(), "confidence",
         G_TYPE_DOUBLE, r.confidence, "merit", G_TYPE_DOUBLE, r.merit, nullptr);
     if (detectionId)
         gst_structure_set(p, "detection-id", G_TYPE_INT, *detectionId, nullptr);
@@ -180,7 +181,7 @@ void Reporter::report(GstObject *source, GstBuffer *buffer, const FrameTimes &ti
         }
         GstStructure *target = boxStructure("target", r, times);
         gst_structure_set(target, "confidence", G_TYPE_DOUBLE, r.confidence, "state", G_TYPE_STRING,
-            cht::targetStateName(r.state), "first-seen", G_TYPE_UINT64, firstSeen, "skipped",
+            chtgst::trackStateName(r.state), "first-seen", G_TYPE_UINT64, firstSeen, "skipped",
             G_TYPE_BOOLEAN, r.skipped, "label", G_TYPE_STRING, targetLabel.c_str(), "tagged",
             G_TYPE_BOOLEAN, detection != nullptr, nullptr);
         GValue v = G_VALUE_INIT;
@@ -191,9 +192,9 @@ void Reporter::report(GstObject *source, GstBuffer *buffer, const FrameTimes &ti
         // The tracking meta, for lost targets too: it survives converters, which drop the ROI
         // meta's parameters.
         const bool tracking = r.state == cht::TargetState::Tracking;
-        GstChtTrackMeta *track = gst_buffer_add_cht_track_meta(buffer, r.id, targetLabel.c_str(),
-            r.box.x, r.box.y, r.box.width, r.box.height, r.confidence,
-            tracking ? GST_CHT_TRACK_STATE_TRACKING : GST_CHT_TRACK_STATE_LOST, firstSeen);
+        GstChtTrackMeta *track
+            = gst_buffer_add_cht_track_meta(buffer, r.id, targetLabel.c_str(), r.box.x, r.box.y,
+                r.box.width, r.box.height, r.confidence, trackState(r.state), firstSeen);
         if (!tracking)
             continue; // a lost target has no box to show: consumers see "no target"
         track->roi_id = static_cast<gint>(r.id); // the ROI meta below, or the tagged detection

@@ -66,18 +66,19 @@
 #include <vector>
 
 #include "chtcommand.h"
+#include "chtdebug.h"
 #include "chtinbox.h"
 #include "chtlive.h"
 #include "chtproperties.h"
 #include "chtreporter.h"
 #include "chtroiwalk.h"
+#include "chtwarnings.h"
 #include "colorhisttrack/boxlist.h"
 #include "colorhisttrack/downscale.h"
 #include "colorhisttrack/multitracker.h"
 #include "videoview.h"
 
-GST_DEBUG_CATEGORY_STATIC(gst_color_hist_track_debug);
-#define GST_CAT_DEFAULT gst_color_hist_track_debug
+#define GST_CAT_DEFAULT cht_debug
 
 using chtgst::BoxRequest;
 using chtgst::Command;
@@ -124,9 +125,9 @@ struct GstColorHistTrackPrivate {
     std::mutex settingsMutex;
     Settings settings; // guarded by settingsMutex
     std::string roi; // the roi property's text; guarded by settingsMutex
-    // Warnings raised while the element had no bus (gst-launch sets properties before it
-    // adds the element to the pipeline); guarded by settingsMutex, posted once there is one.
-    std::vector<std::string> earlyWarnings;
+    // Refused settings (a malformed roi), kept while the element has no bus (gst-launch
+    // sets properties before it adds the element to the pipeline).
+    chtgst::SettingWarnings warnings;
     chtgst::CommandInbox inbox;
     chtgst::LiveGuard live; // QoS for live sources and the time budget's message
     State state; // streaming thread only
@@ -150,40 +151,6 @@ void postWarning(GstColorHistTrack *self, const std::string &text)
 {
     GST_WARNING_OBJECT(self, "%s", text.c_str());
     GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", text.c_str()), (nullptr));
-}
-
-bool hasBus(GstColorHistTrack *self)
-{
-    GstBus *bus = gst_element_get_bus(GST_ELEMENT(self));
-    if (!bus)
-        return false;
-    gst_object_unref(bus);
-    return true;
-}
-
-// Posts a warning now, or keeps it until the element has a bus. Called without locks held.
-void warnSettings(GstColorHistTrack *self, const std::string &text)
-{
-    if (hasBus(self)) {
-        postWarning(self, text);
-        return;
-    }
-    GST_WARNING_OBJECT(self, "%s (posted once the element has a bus)", text.c_str());
-    std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-    self->priv->earlyWarnings.push_back(text);
-}
-
-void postEarlyWarnings(GstColorHistTrack *self)
-{
-    if (!hasBus(self))
-        return;
-    std::vector<std::string> early;
-    {
-        std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
-        early.swap(self->priv->earlyWarnings);
-    }
-    for (const std::string &w : early)
-        postWarning(self, w);
 }
 
 // `text` cut to its first `keep` characters plus how much was left out, for messages that echo
@@ -252,7 +219,7 @@ static void gst_color_hist_track_set_property(
         std::string error;
         auto boxes = chtgst::parseRoi(roi, &error);
         if (!boxes) {
-            warnSettings(self,
+            priv->warnings.warn(GST_ELEMENT(self),
                 "Ignoring roi \"" + shortened(roi, 80) + "\": " + shortened(error, 160)
                     + " (expected \"x,y,width,height\" boxes separated by ';', all in pixels "
                       "or all normalised: 0..1 with a decimal point).");
@@ -331,7 +298,7 @@ static GstStateChangeReturn gst_color_hist_track_change_state(
 {
     if (transition == GST_STATE_CHANGE_NULL_TO_READY
         || transition == GST_STATE_CHANGE_READY_TO_PAUSED)
-        postEarlyWarnings(GST_COLOR_HIST_TRACK(element));
+        GST_COLOR_HIST_TRACK(element)->priv->warnings.postPending(element);
     return GST_ELEMENT_CLASS(gst_color_hist_track_parent_class)->change_state(element, transition);
 }
 
@@ -343,23 +310,26 @@ static gboolean gst_color_hist_track_command_event(GstColorHistTrack *self, GstE
     GstChtCommand c;
     gchar *error = nullptr;
     gboolean ok = gst_cht_command_event_parse(event, &c, &error);
+    // The sender's label names the command in the log and in warnings ("mavlink" for
+    // mavlinkcamera's), else "event".
+    const std::string origin = ok && c.label && *c.label ? c.label : "event";
     std::string problem;
     if (ok && c.action == GST_CHT_COMMAND_ADD) {
         ok = self->priv->inbox.add(
-                 chtgst::BoxRequest{c.x, c.y, c.width, c.height, c.normalized != FALSE}, "event",
+                 chtgst::BoxRequest{c.x, c.y, c.width, c.height, c.normalized != FALSE}, origin,
                  &problem, c.request_id)
             != 0;
     } else if (ok && c.action == GST_CHT_COMMAND_REMOVE) {
-        ok = self->priv->inbox.remove(c.id, "event");
+        ok = self->priv->inbox.remove(c.id, origin);
         if (!ok)
             problem = "remove: no target " + std::to_string(c.id);
     } else if (ok) {
-        self->priv->inbox.clear("event");
+        self->priv->inbox.clear(origin);
     }
     if (!ok)
         postWarning(self,
-            std::string("colorhisttrack-command refused: ") + (error ? error : problem.c_str())
-                + ".");
+            "colorhisttrack-command from " + origin
+                + " refused: " + (error ? error : problem.c_str()) + ".");
     g_free(error);
     gst_event_unref(event);
     return ok;
@@ -632,7 +602,7 @@ void seedTargets(GstColorHistTrack *self, State &st, const Settings &settings,
         st.seedsCapped = false;
     for (const chtgst::RoiEntry &roi : detections) {
         const bool matches = std::any_of(current.begin(), current.end(),
-            [&](const auto &b) { return chtgst::iou(b.second, roi.box) >= settings.matchIou; });
+            [&](const auto &b) { return cht::overlap(b.second, roi.box) >= settings.matchIou; });
         // A detection reaching past the frame's edge starts a target on its visible part; one
         // wholly outside starts none.
         const cht::Box seed = cht::intersect(roi.box, frame);
@@ -711,7 +681,7 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
         GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, (nullptr), ("no caps before the first buffer"));
         return GST_FLOW_NOT_NEGOTIATED;
     }
-    postEarlyWarnings(self);
+    self->priv->warnings.postPending(GST_ELEMENT(self));
     priv->live.onBuffer(trans);
     Settings settings;
     {
@@ -786,8 +756,7 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
     GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
     GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS(klass);
 
-    GST_DEBUG_CATEGORY_INIT(
-        gst_color_hist_track_debug, "colorhisttrack", 0, "colour-histogram tracker");
+    chtgst::initDebugCategory();
 
     gobject_class->set_property = gst_color_hist_track_set_property;
     gobject_class->get_property = gst_color_hist_track_get_property;
@@ -799,7 +768,7 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
     /**
      * GstColorHistTrack:roi:
      * Start boxes "x,y,width,height", several separated by ';', all in the video's pixels or
-     * all normalised (0..1, every value with a decimal point; since 0.2). Setting it replaces
+     * all normalised (0..1, every value with a decimal point). Setting it replaces
      * the targets.
      * Since: 0.1
      */
@@ -819,7 +788,7 @@ static void gst_color_hist_track_class_init(GstColorHistTrackClass *klass)
      * GstColorHistTrack:qos:
      * GstBaseTransform's qos, installed again to say what the element does with it: unset, it
      * follows the source (on for a live one, off for a file) at each stream's first buffer.
-     * Since: 0.2
+     * Since: 0.1
      */
     g_object_class_install_property(gobject_class, PROP_QOS,
         g_param_spec_boolean("qos", "QoS",

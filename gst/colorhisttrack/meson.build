@@ -3,7 +3,7 @@
 # logic, reporter, live-source budget): the parts are a static library that the unit tests link
 # without a harness; the element's own file goes into the plugin module (gst/meson.build).
 chtparts_lib = static_library('chtparts',
-  'chtdrag.cpp', 'chtinbox.cpp', 'chtproperties.cpp', 'chtreporter.cpp', 'chtlive.cpp',
+  'chtdebug.cpp', 'chtdrag.cpp', 'chtinbox.cpp', 'chtproperties.cpp', 'chtreporter.cpp', 'chtlive.cpp',
   dependencies : [chtcommon_dep, gstbase_dep],
   gnu_symbol_visibility : 'hidden',
   pic : true)

@@ -55,19 +55,6 @@ std::string classLabelOf(const GstVideoRegionOfInterestMeta *roi)
     return type ? type : "";
 }
 
-double iou(const cht::Box &a, const cht::Box &b)
-{
-    if (a.empty() || b.empty())
-        return 0.0;
-    const cht::Box i = cht::intersect(a, b);
-    if (i.empty())
-        return 0.0;
-    const double inter = static_cast<double>(i.width) * i.height;
-    const double uni
-        = static_cast<double>(a.width) * a.height + static_cast<double>(b.width) * b.height - inter;
-    return inter / uni;
-}
-
 std::vector<std::pair<std::uint32_t, std::size_t>> matchBoxes(
     const std::vector<std::pair<std::uint32_t, cht::Box>> &targets,
     const std::vector<cht::Box> &detections, double minIou)
@@ -80,7 +67,8 @@ std::vector<std::pair<std::uint32_t, std::size_t>> matchBoxes(
     std::vector<Pair> pairs;
     for (std::size_t t = 0; t < targets.size(); ++t)
         for (std::size_t d = 0; d < detections.size(); ++d)
-            if (const double v = iou(targets[t].second, detections[d]); v >= minIou && v > 0.0)
+            if (const double v = cht::overlap(targets[t].second, detections[d]);
+                v >= minIou && v > 0.0)
                 pairs.push_back(Pair{v, targets[t].first, t, d});
     std::sort(pairs.begin(), pairs.end(), [](const Pair &a, const Pair &b) {
         return std::make_tuple(-a.iou, a.id, a.detection)

@@ -40,12 +40,9 @@ std::vector<RoiEntry> roisOf(GstBuffer *buffer, GQuark type = 0);
 // one (DL Streamer's "detection" structure has it), else its roi_type.
 std::string classLabelOf(const GstVideoRegionOfInterestMeta *roi);
 
-// Intersection over union of two boxes, 0 when either is empty.
-double iou(const cht::Box &a, const cht::Box &b);
-
 // One-to-one matching of targets (id, box) with detections (boxes): every pair with IoU at
-// least `minIou`, best IoU first; ties go to the lower target id, then to the earlier detection.
-// Returns (target id, detection index) pairs in target id order.
+// least `minIou` (cht::overlap), best IoU first; ties go to the lower target id, then to the
+// earlier detection. Returns (target id, detection index) pairs in target id order.
 std::vector<std::pair<std::uint32_t, std::size_t>> matchBoxes(
     const std::vector<std::pair<std::uint32_t, cht::Box>> &targets,
     const std::vector<cht::Box> &detections, double minIou);

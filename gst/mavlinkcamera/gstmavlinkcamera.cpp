@@ -83,9 +83,11 @@
 
 #include "chtboxrequest.h"
 #include "chtcommand.h"
+#include "chtenumtype.h"
 #include "chtmavlink.h"
 #include "chtmavlinkcamera.h"
 #include "chtproperty.h"
+#include "chtroiwalk.h"
 #include "chtserial.h"
 #include "chtserialproperty.h"
 #include "chtwarnings.h"
@@ -269,17 +271,9 @@ struct _GstMavlinkCamera {
 G_DEFINE_TYPE(GstMavlinkCamera, gst_mavlink_camera, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(mavlinkcamera, "mavlinkcamera", GST_RANK_NONE, GST_TYPE_MAVLINK_CAMERA)
 
-GType gst_mavlink_camera_transport_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[]
-        = {{GST_MAVLINK_CAMERA_TRANSPORT_UDP, "UDP datagrams (bind-port, remote-host)", "udp"},
-            {GST_MAVLINK_CAMERA_TRANSPORT_SERIAL, "A serial line (device, baud-rate)", "serial"},
-            {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstMavlinkCameraTransport", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_mavlink_camera_transport_get_type, "GstMavlinkCameraTransport",
+    {GST_MAVLINK_CAMERA_TRANSPORT_UDP, "UDP datagrams (bind-port, remote-host)", "udp"},
+    {GST_MAVLINK_CAMERA_TRANSPORT_SERIAL, "A serial line (device, baud-rate)", "serial"})
 
 namespace
 {
@@ -430,7 +424,8 @@ std::optional<mav::Result> startTracking(GstMavlinkCamera *self, const mav::Comm
         std::lock_guard<std::mutex> lock(priv->trackMutex);
         if (priv->width <= 0)
             return mav::Result::TemporarilyRejected; // no frame size yet
-        // The box as colorhisttrack rounds it: under a pixel either way is no box.
+        // The box colorhisttrack will make of it: the same numbers through the same rounding
+        // (BoxRequest::toPixels, each edge to the nearest pixel). Under a pixel is no box.
         if (chtgst::BoxRequest{x0, y0, x1 - x0, y1 - y0, true}
                 .toPixels(priv->width, priv->height)
                 .empty()) {
@@ -509,6 +504,17 @@ bool sendsMessage(GstMavlinkCameraPrivate *priv, float id)
             && !priv->active.videoUri.empty());
 }
 
+// A MESSAGE_INTERVAL answer about message `of` (its interval is reported for the heartbeat and
+// the status only).
+mav::Result answerInterval(float of, Replies &out)
+{
+    if (of != static_cast<float>(mav::kMsgHeartbeat)
+        && of != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
+        return mav::Result::Unsupported;
+    out.interval = static_cast<std::uint16_t>(of);
+    return mav::Result::Accepted;
+}
+
 // Handles one command; returns the ACK's result, or nullopt when the ACK comes later.
 std::optional<mav::Result> handleCommand(
     GstMavlinkCamera *self, const mav::CommandLong &c, const Sender &sender, Replies &out)
@@ -530,11 +536,7 @@ std::optional<mav::Result> handleCommand(
                 return mav::Result::Denied; // stream 1 is the only one
             out.videoStream = true;
         } else { // MESSAGE_INTERVAL of param 2
-            const float of = c.param[1];
-            if (of != static_cast<float>(mav::kMsgHeartbeat)
-                && of != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
-                return mav::Result::Unsupported;
-            out.interval = static_cast<std::uint16_t>(of);
+            return answerInterval(c.param[1], out);
         }
         return mav::Result::Accepted;
     }
@@ -555,14 +557,8 @@ std::optional<mav::Result> handleCommand(
             return c.param[0] == 0.0f ? mav::Result::Accepted : mav::Result::Denied;
         out.protocolVersion = true;
         return mav::Result::Accepted;
-    case mav::kCmdGetMessageInterval: {
-        const float of = c.param[0];
-        if (of != static_cast<float>(mav::kMsgHeartbeat)
-            && of != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
-            return mav::Result::Unsupported;
-        out.interval = static_cast<std::uint16_t>(of);
-        return mav::Result::Accepted;
-    }
+    case mav::kCmdGetMessageInterval:
+        return answerInterval(c.param[0], out);
     case mav::kCmdSetMessageInterval: {
         if (c.param[0] != static_cast<float>(mav::kMsgCameraTrackingImageStatus))
             return mav::Result::Unsupported;
@@ -1199,7 +1195,7 @@ static GstFlowReturn gst_mavlink_camera_transform_ip(GstBaseTransform *trans, Gs
                    buf, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
             auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(meta);
             if (roi->id == ourId
-                && gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
+                && gst_video_region_of_interest_meta_get_param(roi, chtgst::kRoiParamName)) {
                 ours = mav::NormalBox{roi->x / fw, roi->y / fh,
                     std::min(1.0, (roi->x + roi->w) / fw), std::min(1.0, (roi->y + roi->h) / fh)};
                 break;
@@ -1227,6 +1223,29 @@ template <typename F> auto counter(F field)
     return [field](GObject *e) -> guint64 {
         return field(GST_MAVLINK_CAMERA(e)->priv->counters).load();
     };
+}
+
+// allowed-systems and allowed-address: the text reads back, `parse` gives what it means; a
+// value that does not parse is refused alone, the one in force stays.
+template <typename T>
+chtgst::PropertyRow<Settings> senderFilterRow(const char *name, const char *nick, const char *blurb,
+    std::optional<T> (*parse)(const std::string &, std::string *), std::string Settings::*text,
+    T Settings::*value)
+{
+    return rows::parsedStringRow<Settings>(
+        name, nick, blurb, "",
+        [=](Settings &s, const std::string &given, chtgst::Refusal *refusal) {
+            std::string problem;
+            std::optional<T> parsed = parse(given, &problem);
+            if (!parsed) {
+                *refusal = {std::string(name) + " \"" + given + "\" refused", problem};
+                return false;
+            }
+            s.*text = given;
+            s.*value = *parsed;
+            return true;
+        },
+        [=](const Settings &s) { return s.*text; });
 }
 
 const PropertyTable<Settings> &propertyTable()
@@ -1268,7 +1287,7 @@ const PropertyTable<Settings> &propertyTable()
                 CHT_FIELD(statusRate), 0.0, kMaxStatusRate)
                 .withFlags(rw),
             rows::doubleRow<Settings>("point-size", "Point box size",
-                "Unused since 0.2: TRACK_POINT's radius sets the box (0 = one pixel, as the "
+                "Unused: TRACK_POINT's radius sets the box (0 = one pixel, as the "
                 "protocol has it); kept so that pipelines setting it still parse",
                 CHT_FIELD(pointSize), 0.01, 1.0)
                 .withFlags(rw),
@@ -1291,40 +1310,14 @@ const PropertyTable<Settings> &propertyTable()
                 nullptr)
                 .withFlags(static_cast<GParamFlags>(
                     G_PARAM_WRITABLE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY)),
-            rows::parsedStringRow<Settings>(
-                "allowed-systems", "Allowed systems",
+            senderFilterRow("allowed-systems", "Allowed systems",
                 "System ids whose frames are obeyed, e.g. \"255\" or \"240-255,190\"; empty = "
                 "any",
-                "",
-                [](Settings &s, const std::string &text, chtgst::Refusal *refusal) {
-                    std::string problem;
-                    auto systems = mav::parseSystemList(text, &problem);
-                    if (!systems) {
-                        *refusal = {"allowed-systems \"" + text + "\" refused", problem};
-                        return false;
-                    }
-                    s.allowedSystemsText = text;
-                    s.allowedSystems = *systems;
-                    return true;
-                },
-                [](const Settings &s) { return s.allowedSystemsText; }),
-            rows::parsedStringRow<Settings>(
-                "allowed-address", "Allowed address",
+                mav::parseSystemList, &Settings::allowedSystemsText, &Settings::allowedSystems),
+            senderFilterRow("allowed-address", "Allowed address",
                 "IPv4 address or network (a.b.c.d[/bits]) datagrams are taken from (udp); empty "
                 "= any",
-                "",
-                [](Settings &s, const std::string &text, chtgst::Refusal *refusal) {
-                    std::string problem;
-                    auto address = mav::parseAddressFilter(text, &problem);
-                    if (!address) {
-                        *refusal = {"allowed-address \"" + text + "\" refused", problem};
-                        return false;
-                    }
-                    s.allowedAddressText = text;
-                    s.allowedAddress = *address;
-                    return true;
-                },
-                [](const Settings &s) { return s.allowedAddressText; }),
+                mav::parseAddressFilter, &Settings::allowedAddressText, &Settings::allowedAddress),
             rows::stringRow<Settings>("video-uri", "Video URI",
                 "URI of the video stream served beside this camera (e.g. "
                 "rtsp://drone:8554/cam), advertised with VIDEO_STREAM_INFORMATION; empty = none",
@@ -1360,31 +1353,9 @@ const PropertyTable<Settings> &propertyTable()
 
 } // namespace
 
-static void gst_mavlink_camera_set_property(
-    GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
+static GstMavlinkCameraPrivate *privOf(GObject *object)
 {
-    auto *self = GST_MAVLINK_CAMERA(object);
-    GstMavlinkCameraPrivate *priv = self->priv;
-    // A bad value is refused alone (parsed before it is taken); the old one stays.
-    chtgst::Refusal refusal;
-    switch (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)) {
-    case PropertyTable<Settings>::Set::Taken:
-        break;
-    case PropertyTable<Settings>::Set::Refused:
-        priv->warnings.warn(GST_ELEMENT(self), refusal.text, refusal.detail);
-        break;
-    case PropertyTable<Settings>::Set::NotInTable:
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        break;
-    }
-}
-
-static void gst_mavlink_camera_get_property(
-    GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
-{
-    GstMavlinkCameraPrivate *priv = GST_MAVLINK_CAMERA(object)->priv;
-    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    return GST_MAVLINK_CAMERA(object)->priv;
 }
 
 static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
@@ -1396,8 +1367,8 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
     GST_DEBUG_CATEGORY_INIT(gst_mavlink_camera_debug, "mavlinkcamera", 0,
         "MAVLink camera component with visual tracking");
 
-    gobject_class->set_property = gst_mavlink_camera_set_property;
-    gobject_class->get_property = gst_mavlink_camera_get_property;
+    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
+    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_mavlink_camera_finalize;
     trans_class->start = GST_DEBUG_FUNCPTR(gst_mavlink_camera_start);
     trans_class->stop = GST_DEBUG_FUNCPTR(gst_mavlink_camera_stop);

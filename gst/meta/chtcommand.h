@@ -25,10 +25,11 @@ typedef enum {
  * @x, @y, @width, @height: the box of an add, in pixels or (@normalized) fractions 0..1 of the
  *   frame's width and height
  * @normalized: whether the box is in fractions of the frame
- * @label: an optional label for the log, or NULL; points into the event, valid while it lives
+ * @label: who sent it, or NULL: colorhisttrack names the command by it in its log and warnings
+ *   (mavlinkcamera's adds say "mavlink"); points into the event, valid while it lives
  * @id: the target a remove takes out
  * @request_id: an add's request id (0 = none): colorhisttrack echoes it in a
- *   colorhisttrack-command-result event downstream once the add is applied (since 0.2)
+ *   colorhisttrack-command-result event downstream once the add is applied
  *
  * A parsed colorhisttrack-command event.
  */

@@ -2,6 +2,8 @@
 // Registration, copy and scale transforms of the fingerprint meta.
 #include "gstchtfingerprintmeta.h"
 
+#include "chtmetascale.h"
+
 #include <gst/video/video.h>
 
 #include <cmath>
@@ -32,21 +34,8 @@ static gboolean fingerprint_meta_transform(
 {
     auto *src = reinterpret_cast<GstChtFingerprintMeta *>(meta);
     gint x = src->x, y = src->y, w = src->width, h = src->height;
-    if (GST_META_TRANSFORM_IS_COPY(type)) {
-        // Whole copies keep the box as it is.
-    } else if (GST_VIDEO_META_TRANSFORM_IS_SCALE(type)) {
-        auto *trans = static_cast<GstVideoMetaTransform *>(data);
-        const double sx
-            = double(GST_VIDEO_INFO_WIDTH(trans->out_info)) / GST_VIDEO_INFO_WIDTH(trans->in_info);
-        const double sy = double(GST_VIDEO_INFO_HEIGHT(trans->out_info))
-            / GST_VIDEO_INFO_HEIGHT(trans->in_info);
-        x = static_cast<gint>(std::lround(x * sx));
-        y = static_cast<gint>(std::lround(y * sy));
-        w = std::max(1, static_cast<gint>(std::lround(w * sx)));
-        h = std::max(1, static_cast<gint>(std::lround(h * sy)));
-    } else {
-        return FALSE; // unknown transform: drop the meta rather than carry a wrong box
-    }
+    if (!chtTransformBox(type, data, x, y, w, h))
+        return FALSE;
     GstChtFingerprintMeta *dst
         = gst_buffer_add_cht_fingerprint_meta(dest, src->target_id, x, y, w, h, src->weights);
     dst->search_radius = src->search_radius;

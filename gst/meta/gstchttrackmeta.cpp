@@ -2,6 +2,8 @@
 // Registration, copy and scale transforms, and accessors of the tracking meta.
 #include "gstchttrackmeta.h"
 
+#include "chtmetascale.h"
+
 #include <gst/video/video.h>
 
 #include <algorithm>
@@ -49,24 +51,8 @@ static gboolean track_meta_transform(
 {
     const auto *src = reinterpret_cast<const GstChtTrackMeta *>(meta);
     gint x = src->x, y = src->y, w = src->width, h = src->height;
-    if (GST_META_TRANSFORM_IS_COPY(type)) {
-        // Whole and region copies keep the box: a region copy of a video buffer is bytes.
-    } else if (GST_VIDEO_META_TRANSFORM_IS_SCALE(type)) {
-        const auto *trans = static_cast<const GstVideoMetaTransform *>(data);
-        const gint inW = GST_VIDEO_INFO_WIDTH(trans->in_info);
-        const gint inH = GST_VIDEO_INFO_HEIGHT(trans->in_info);
-        if (inW <= 0 || inH <= 0)
-            return FALSE;
-        const double sx = double(GST_VIDEO_INFO_WIDTH(trans->out_info)) / inW;
-        const double sy = double(GST_VIDEO_INFO_HEIGHT(trans->out_info)) / inH;
-        // Rounded as the fingerprint meta rounds, so the two boxes stay equal.
-        x = static_cast<gint>(std::lround(x * sx));
-        y = static_cast<gint>(std::lround(y * sy));
-        w = std::max(1, static_cast<gint>(std::lround(w * sx)));
-        h = std::max(1, static_cast<gint>(std::lround(h * sy)));
-    } else {
-        return FALSE; // unknown transform: drop the meta rather than carry a wrong box
-    }
+    if (!chtTransformBox(type, data, x, y, w, h))
+        return FALSE;
     auto *dst = reinterpret_cast<GstChtTrackMeta *>(
         gst_buffer_add_meta(dest, GST_CHT_TRACK_META_INFO, nullptr));
     if (!dst)
@@ -352,7 +338,8 @@ GstClockTime gst_cht_track_meta_get_first_seen(const GstChtTrackMeta *meta)
  * gst_cht_track_meta_get_roi_id:
  * @meta: a #GstChtTrackMeta
  *
- * Returns: the id of the ROI meta this target tags, or -1.
+ * Returns: the id of this target's ROI meta on the buffer (its own or the detection it tagged),
+ *   or -1 while it has none.
  */
 gint gst_cht_track_meta_get_roi_id(const GstChtTrackMeta *meta)
 {

@@ -36,8 +36,9 @@ typedef struct _GstChtTrackMeta GstChtTrackMeta;
  * @state: tracking or lost
  * @first_seen: running time at which the target was first tracked (GST_CLOCK_TIME_NONE:
  *   unknown)
- * @roi_id: the id of the #GstVideoRegionOfInterestMeta on the same buffer that this target
- *   tags (a detector's box), or -1
+ * @roi_id: the id of this target's #GstVideoRegionOfInterestMeta on the same buffer: the one
+ *   colorhisttrack attaches for it, or the detector's box it tagged (whose id it set to the
+ *   target's); -1 while it has none (lost)
  *
  * One tracked target on one buffer. Unlike the parameters of a #GstVideoRegionOfInterestMeta,
  * which GStreamer 1.22's converters drop, this meta survives `videoconvert` (copied) and

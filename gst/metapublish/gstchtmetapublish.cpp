@@ -60,7 +60,11 @@
 #include <type_traits>
 #include <unistd.h>
 
+#include "chtenumtype.h"
+#include "chtjson.h"
 #include "chtproperty.h"
+#include "chtroiwalk.h"
+#include "chtstate.h"
 #include "gstchttrackmeta.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_cht_meta_publish_debug);
@@ -149,41 +153,23 @@ G_DEFINE_TYPE(GstChtMetaPublish, gst_cht_meta_publish, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(
     chtmetapublish, "chtmetapublish", GST_RANK_NONE, GST_TYPE_CHT_META_PUBLISH)
 
-GType gst_cht_meta_publish_method_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[] = {
-        {GST_CHT_META_PUBLISH_METHOD_FILE, "Write to the file named by location", "file"},
-        {GST_CHT_META_PUBLISH_METHOD_STDOUT, "Write to standard output", "stdout"},
-        {GST_CHT_META_PUBLISH_METHOD_UDP, "Send one UDP datagram per frame to host:port", "udp"},
-        {0, nullptr, nullptr},
-    };
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstChtMetaPublishMethod", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_cht_meta_publish_method_get_type, "GstChtMetaPublishMethod",
+    {GST_CHT_META_PUBLISH_METHOD_FILE, "Write to the file named by location", "file"},
+    {GST_CHT_META_PUBLISH_METHOD_STDOUT, "Write to standard output", "stdout"},
+    {GST_CHT_META_PUBLISH_METHOD_UDP, "Send one UDP datagram per frame to host:port", "udp"})
 
-GType gst_cht_meta_publish_format_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[] = {
-        {GST_CHT_META_PUBLISH_FORMAT_COLORHISTTRACK,
-            "frame, times, size and targets with state (docs/metadata-schema.json)",
-            "colorhisttrack"},
-        {GST_CHT_META_PUBLISH_FORMAT_GVA,
-            "DL Streamer gvametapublish: resolution, timestamp, source, objects with detection "
-            "(docs/metadata-schema-gva.json)",
-            "gva"},
-        {0, nullptr, nullptr},
-    };
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstChtMetaPublishFormat", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_cht_meta_publish_format_get_type, "GstChtMetaPublishFormat",
+    {GST_CHT_META_PUBLISH_FORMAT_COLORHISTTRACK,
+        "frame, times, size and targets with state (docs/metadata-schema.json)", "colorhisttrack"},
+    {GST_CHT_META_PUBLISH_FORMAT_GVA,
+        "DL Streamer gvametapublish: resolution, timestamp, source, objects with detection "
+        "(docs/metadata-schema-gva.json)",
+        "gva"})
 
 namespace
 {
 
+// A string of the line; NULL is null, invalid UTF-8 is made valid first.
 void appendString(std::string &out, const char *s)
 {
     if (!s) {
@@ -191,21 +177,7 @@ void appendString(std::string &out, const char *s)
         return;
     }
     gchar *valid = g_utf8_make_valid(s, -1);
-    out += '"';
-    for (const char *p = valid; *p; ++p) {
-        const auto c = static_cast<unsigned char>(*p);
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += static_cast<char>(c);
-        } else if (c < 0x20) {
-            char esc[8];
-            g_snprintf(esc, sizeof esc, "\\u%04x", c);
-            out += esc;
-        } else {
-            out += static_cast<char>(c);
-        }
-    }
-    out += '"';
+    chtjson::appendString(out, valid);
     g_free(valid);
 }
 
@@ -216,12 +188,7 @@ void appendTime(std::string &out, GstClockTime t)
 
 void appendDouble(std::string &out, double v)
 {
-    if (!std::isfinite(v)) {
-        out += "null";
-        return;
-    }
-    char buf[G_ASCII_DTOSTR_BUF_SIZE];
-    out += g_ascii_formatd(buf, sizeof buf, "%.6f", v);
+    chtjson::appendNumber(out, v, chtjson::Digits::Fixed6);
 }
 
 struct Target {
@@ -233,6 +200,22 @@ struct Target {
     GstClockTime firstSeen = GST_CLOCK_TIME_NONE;
     gint roiId = -1;
 };
+
+Target targetOf(const GstChtTrackMeta *m)
+{
+    Target t;
+    t.id = m->id;
+    t.label = gst_cht_track_meta_get_label(m);
+    t.x = m->x;
+    t.y = m->y;
+    t.width = m->width;
+    t.height = m->height;
+    t.confidence = m->confidence;
+    t.state = chtgst::trackStateName(m->state);
+    t.firstSeen = m->first_seen;
+    t.roiId = m->roi_id;
+    return t;
+}
 
 void appendTarget(std::string &out, const Target &t, gint frameW, gint frameH)
 {
@@ -260,11 +243,6 @@ void appendTarget(std::string &out, const Target &t, gint frameW, gint frameH)
     out += '}';
 }
 
-const char *stateName(GstChtTrackState s)
-{
-    return s == GST_CHT_TRACK_STATE_LOST ? "lost" : "tracking";
-}
-
 // The frame's JSON line (with its newline): track meta when present, else ROI meta.
 std::string frameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
 {
@@ -278,17 +256,7 @@ std::string frameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
     const char *source = "none";
     gpointer iter = nullptr;
     while (GstChtTrackMeta *m = gst_buffer_iterate_cht_track_meta(buf, &iter)) {
-        Target t;
-        t.id = m->id;
-        t.label = gst_cht_track_meta_get_label(m);
-        t.x = m->x;
-        t.y = m->y;
-        t.width = m->width;
-        t.height = m->height;
-        t.confidence = m->confidence;
-        t.state = stateName(m->state);
-        t.firstSeen = m->first_seen;
-        t.roiId = m->roi_id;
+        const Target t = targetOf(m);
         if (!targets.empty())
             targets += ',';
         appendTarget(targets, t, st.width, st.height);
@@ -309,9 +277,9 @@ std::string frameLine(GstBaseTransform *trans, GstBuffer *buf, const State &st)
             t.height = static_cast<gint>(roi->h);
             // colorhisttrack puts only tracked targets in ROI meta, with its confidence.
             if (const GstStructure *p
-                = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
+                = gst_video_region_of_interest_meta_get_param(roi, chtgst::kRoiParamName)) {
                 gst_structure_get_double(p, "confidence", &t.confidence);
-                t.state = "tracking";
+                t.state = chtgst::trackStateName(GST_CHT_TRACK_STATE_TRACKING);
             }
             t.roiId = roi->id;
             if (!targets.empty())
@@ -383,14 +351,7 @@ std::string gvaFrameLine(GstBaseTransform *trans, GstBuffer *buf, const State &s
         fromTrack = true;
         if (m->state != GST_CHT_TRACK_STATE_TRACKING)
             continue;
-        Target t;
-        t.id = m->id;
-        t.label = gst_cht_track_meta_get_label(m);
-        t.x = m->x;
-        t.y = m->y;
-        t.width = m->width;
-        t.height = m->height;
-        t.confidence = m->confidence;
+        const Target t = targetOf(m);
         if (!objects.empty())
             objects += ',';
         appendGvaObject(
@@ -415,7 +376,7 @@ std::string gvaFrameLine(GstBaseTransform *trans, GstBuffer *buf, const State &s
             if (gst_structure_get_int(o, "id", &objectId) && objectId > 0)
                 t.id = static_cast<guint>(objectId);
         const GstStructure *ours
-            = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack");
+            = gst_video_region_of_interest_meta_get_param(roi, chtgst::kRoiParamName);
         const GstStructure *det = gst_video_region_of_interest_meta_get_param(roi, "detection");
         if (!(ours && gst_structure_get_double(ours, "confidence", &t.confidence)) && det)
             gst_structure_get_double(det, "confidence", &t.confidence);
@@ -730,22 +691,9 @@ const PropertyTable<Settings> &propertyTable()
 
 } // namespace
 
-static void gst_cht_meta_publish_set_property(
-    GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
+static GstChtMetaPublishPrivate *privOf(GObject *object)
 {
-    GstChtMetaPublishPrivate *priv = GST_CHT_META_PUBLISH(object)->priv;
-    chtgst::Refusal refusal; // no row refuses
-    if (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
-        == PropertyTable<Settings>::Set::NotInTable)
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-}
-
-static void gst_cht_meta_publish_get_property(
-    GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
-{
-    GstChtMetaPublishPrivate *priv = GST_CHT_META_PUBLISH(object)->priv;
-    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    return GST_CHT_META_PUBLISH(object)->priv;
 }
 
 static void gst_cht_meta_publish_init(GstChtMetaPublish *self)
@@ -773,8 +721,8 @@ static void gst_cht_meta_publish_class_init(GstChtMetaPublishClass *klass)
 
     GST_DEBUG_CATEGORY_INIT(
         gst_cht_meta_publish_debug, "chtmetapublish", 0, "tracking metadata as JSON Lines");
-    gobject_class->set_property = gst_cht_meta_publish_set_property;
-    gobject_class->get_property = gst_cht_meta_publish_get_property;
+    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
+    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_cht_meta_publish_finalize;
 
     propertyTable().install(gobject_class,

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "chtenumtype.h"
 #include "chtproperty.h"
 #include "chtroiwalk.h"
 #include "colorhisttrack/quantize.h"
@@ -111,31 +112,16 @@ struct _GstWeightOverlay {
 G_DEFINE_TYPE(GstWeightOverlay, gst_weight_overlay, GST_TYPE_VIDEO_FILTER)
 GST_ELEMENT_REGISTER_DEFINE(weightoverlay, "weightoverlay", GST_RANK_NONE, GST_TYPE_WEIGHT_OVERLAY)
 
-GType gst_weight_overlay_region_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[] = {{GST_WEIGHT_OVERLAY_REGION_NONE, "No weight view", "none"},
-        {GST_WEIGHT_OVERLAY_REGION_BOX, "Inside each target's box (Fig. 2)", "box"},
-        {GST_WEIGHT_OVERLAY_REGION_SEARCH, "Over each target's search area", "search-area"},
-        {GST_WEIGHT_OVERLAY_REGION_FRAME,
-            "Over the whole frame, with the weights of the grid target", "frame"},
-        {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstWeightOverlayRegion", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_weight_overlay_region_get_type, "GstWeightOverlayRegion",
+    {GST_WEIGHT_OVERLAY_REGION_NONE, "No weight view", "none"},
+    {GST_WEIGHT_OVERLAY_REGION_BOX, "Inside each target's box (Fig. 2)", "box"},
+    {GST_WEIGHT_OVERLAY_REGION_SEARCH, "Over each target's search area", "search-area"},
+    {GST_WEIGHT_OVERLAY_REGION_FRAME, "Over the whole frame, with the weights of the grid target",
+        "frame"})
 
-GType gst_weight_overlay_scale_get_type(void)
-{
-    static GType type = 0;
-    static const GEnumValue values[]
-        = {{GST_WEIGHT_OVERLAY_SCALE_LINEAR, "grey = 255 w / w_max", "linear"},
-            {GST_WEIGHT_OVERLAY_SCALE_LOG, "grey = 255 log(1 + w) / log(1 + w_max)", "log"},
-            {0, nullptr, nullptr}};
-    if (g_once_init_enter(&type))
-        g_once_init_leave(&type, g_enum_register_static("GstWeightOverlayScale", values));
-    return type;
-}
+CHT_DEFINE_ENUM_TYPE(gst_weight_overlay_scale_get_type, "GstWeightOverlayScale",
+    {GST_WEIGHT_OVERLAY_SCALE_LINEAR, "grey = 255 w / w_max", "linear"},
+    {GST_WEIGHT_OVERLAY_SCALE_LOG, "grey = 255 log(1 + w) / log(1 + w_max)", "log"})
 
 namespace
 {
@@ -368,9 +354,12 @@ static GstFlowReturn gst_weight_overlay_transform_frame_ip(
             gridEntry = &e;
             break;
         }
+    // weight-region=frame shows the grid target's weights: grid-target's own, or none while that
+    // target is absent (never another target's); grid-target=0: the lowest id present.
     const GstChtFingerprintMeta *gridPrint = nullptr;
     for (auto *fp : prints)
-        if (!gridEntry || fp->target_id == gridEntry->id) {
+        if (s.gridTarget != 0 ? fp->target_id == s.gridTarget
+                              : !gridEntry || fp->target_id == gridEntry->id) {
             gridPrint = fp;
             break;
         }
@@ -474,22 +463,9 @@ const PropertyTable<Settings> &propertyTable()
 
 } // namespace
 
-static void gst_weight_overlay_set_property(
-    GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
+static GstWeightOverlayPrivate *privOf(GObject *object)
 {
-    GstWeightOverlayPrivate *priv = GST_WEIGHT_OVERLAY(object)->priv;
-    chtgst::Refusal refusal; // no row refuses
-    if (propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
-        == PropertyTable<Settings>::Set::NotInTable)
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-}
-
-static void gst_weight_overlay_get_property(
-    GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
-{
-    GstWeightOverlayPrivate *priv = GST_WEIGHT_OVERLAY(object)->priv;
-    if (!propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    return GST_WEIGHT_OVERLAY(object)->priv;
 }
 
 static void gst_weight_overlay_init(GstWeightOverlay *self)
@@ -513,8 +489,8 @@ static void gst_weight_overlay_class_init(GstWeightOverlayClass *klass)
 
     GST_DEBUG_CATEGORY_INIT(
         gst_weight_overlay_debug, "weightoverlay", 0, "colour fingerprint overlay");
-    gobject_class->set_property = gst_weight_overlay_set_property;
-    gobject_class->get_property = gst_weight_overlay_get_property;
+    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
+    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_weight_overlay_finalize;
 
     propertyTable().install(gobject_class,

@@ -12,4 +12,4 @@ static gboolean plugin_init(GstPlugin *plugin)
 
 GST_PLUGIN_DEFINE(GST_VERSION_MAJOR, GST_VERSION_MINOR, chtoverlay,
     "Draws colorhisttrack's fingerprint view, boxes and servo tile grid", plugin_init,
-    PACKAGE_VERSION, "LGPL", "colorhisttrack", "https://www.iosb.fraunhofer.de/")
+    PACKAGE_VERSION, "LGPL", "colorhisttrack", PACKAGE_ORIGIN)

@@ -256,6 +256,31 @@ TEST(ChtCommand, NormalisedAddBeforeCapsStartsOnTheFirstFrame)
     gst_harness_teardown(h);
 }
 
+// The label of an add names its sender where colorhisttrack speaks of the command: an add
+// mavlinkcamera sends (label "mavlink") is logged and warned about as mavlink's, an unlabelled
+// one as an event's. Here max-targets refuses both when they arrive.
+TEST(ChtCommand, TheLabelNamesTheSenderInTheWarning)
+{
+    cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 4, 2, 11));
+    GstHarness *h = gst_harness_new("colorhisttrack");
+    g_object_set(h->element, "max-targets", 1u, nullptr);
+    BusWatch bus(h->element);
+    gst_harness_set_src_caps_str(h, capsString(PixelFormat::RGB, 320, 240).c_str());
+    const Box a = gen.truth(0, 0), b = gen.truth(1, 0);
+    EXPECT_TRUE(gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add(a.x, a.y, a.width, a.height, FALSE, "first")));
+    gst_buffer_unref(gst_harness_push_and_pull(h, frameBuffer(gen, 0, PixelFormat::RGB)));
+    EXPECT_EQ(bus.warningsContaining("refused"), 0);
+    gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add(b.x, b.y, b.width, b.height, FALSE, "mavlink"));
+    EXPECT_EQ(
+        bus.warningsContaining("colorhisttrack-command from mavlink refused: max-targets"), 1);
+    gst_harness_push_upstream_event(
+        h, gst_cht_command_event_new_add(b.x, b.y, b.width, b.height, FALSE, nullptr));
+    EXPECT_EQ(bus.warningsContaining("colorhisttrack-command from event refused: max-targets"), 1);
+    gst_harness_teardown(h);
+}
+
 int main(int argc, char **argv)
 {
     testing::InitGoogleTest(&argc, argv);

@@ -200,7 +200,7 @@ TEST(Tagging, TwoDetectionsAndTwoTargetsMatchOneToOne)
 {
     // Two targets far apart, each box given by hand; the detections come in either order.
     cht::synth::SequenceGenerator gen(cht::synth::defaultScene(320, 240, 12, 2, 11));
-    ASSERT_EQ(chtgst::iou(gen.truth(0, 0), gen.truth(1, 0)), 0.0);
+    ASSERT_EQ(cht::overlap(gen.truth(0, 0), gen.truth(1, 0)), 0.0);
     GstHarness *h = makeHarness("colorhisttrack name=t seed-roi-type=person search-radius=16");
     for (int n = 0; n < 8; ++n) {
         GstBuffer *in = frameBuffer(gen, n, PixelFormat::RGB);
@@ -304,7 +304,7 @@ TEST(Tagging, WeakOverlapBelowMatchIouIsNotTaggedAndStartsATarget)
     // Shifted by half its width: IoU 1/3, below 0.5.
     GstBuffer *in = frameBuffer(gen, 1, PixelFormat::RGB);
     const Box shifted{b.x + b.width / 2, b.y, b.width, b.height};
-    ASSERT_LT(chtgst::iou(shifted, gen.truth(0, 1)), 0.5);
+    ASSERT_LT(cht::overlap(shifted, gen.truth(0, 1)), 0.5);
     addDetection(in, shifted, 3);
     GstBuffer *out = gst_harness_push_and_pull(h, in);
     const std::vector<Tag> tags = tagsOf(out);
@@ -377,10 +377,10 @@ TEST(Tagging, MatchingIsOneToOneBestFirstAndDeterministic)
 {
     using Targets = std::vector<std::pair<std::uint32_t, Box>>;
     // IoU by hand: {0,0,10,10} and {0,0,10,5}: 50 / 100 = 0.5; {0,5,10,5}: 0.5 too.
-    EXPECT_DOUBLE_EQ(chtgst::iou(Box{0, 0, 10, 10}, Box{0, 0, 10, 5}), 0.5);
-    EXPECT_DOUBLE_EQ(chtgst::iou(Box{0, 0, 10, 10}, Box{5, 0, 10, 10}), 50.0 / 150.0);
-    EXPECT_EQ(chtgst::iou(Box{0, 0, 10, 10}, Box{20, 0, 10, 10}), 0.0);
-    EXPECT_EQ(chtgst::iou(Box{0, 0, 0, 10}, Box{0, 0, 10, 10}), 0.0);
+    EXPECT_DOUBLE_EQ(cht::overlap(Box{0, 0, 10, 10}, Box{0, 0, 10, 5}), 0.5);
+    EXPECT_DOUBLE_EQ(cht::overlap(Box{0, 0, 10, 10}, Box{5, 0, 10, 10}), 50.0 / 150.0);
+    EXPECT_EQ(cht::overlap(Box{0, 0, 10, 10}, Box{20, 0, 10, 10}), 0.0);
+    EXPECT_EQ(cht::overlap(Box{0, 0, 0, 10}, Box{0, 0, 10, 10}), 0.0);
     // Target 1 overlaps both detections; target 2 only the second, better: 2 takes it, 1 the
     // first.
     const Targets targets = {{1, Box{0, 0, 10, 10}}, {2, Box{4, 0, 10, 10}}};

@@ -8,7 +8,9 @@
 
 #include <string>
 #include <tuple>
+#include <utility>
 
+#include "gstchtfingerprintmeta.h"
 #include "gstchttrackmeta.h"
 
 namespace
@@ -147,6 +149,50 @@ TEST(TrackMeta, ScaleTransformScalesTheBoxAndKeepsTheRest)
     ASSERT_TRUE(ok);
     EXPECT_EQ(tiny->width, 1);
     EXPECT_EQ(tiny->height, 1);
+    gst_buffer_unref(dest);
+    gst_buffer_unref(buf);
+}
+
+// Both metas scale through the one transform: a frame without size (width or height 0, as a
+// bad GstVideoInfo would give) drops them instead of dividing by zero, and a real scale gives
+// the two metas of a target the same box. (The fingerprint meta's copy of the transform once
+// lacked the zero-size guard.)
+TEST(TrackMeta, BothMetasShareTheScaleTransformAndItsZeroSizeGuard)
+{
+    GstBuffer *buf = bufferWithTwoTargets();
+    GBytes *weights = g_bytes_new_static("\1\2\3\4", 4);
+    gst_buffer_add_cht_fingerprint_meta(buf, 3, 10, 20, 30, 40, weights);
+    g_bytes_unref(weights);
+    auto transform = [&](GstMeta *meta, int inW, int inH, GstBuffer *dest) {
+        GstVideoInfo in, out;
+        gst_video_info_init(&in);
+        gst_video_info_set_format(&out, GST_VIDEO_FORMAT_RGB, 640, 480);
+        in.width = inW; // set_format refuses a zero size: write it as a broken caps would
+        in.height = inH;
+        GstVideoMetaTransform trans = {&in, &out};
+        return meta->info->transform_func(
+            dest, meta, buf, gst_video_meta_transform_scale_get_quark(), &trans);
+    };
+    GstMeta *track = &gst_buffer_get_cht_track_meta(buf, 3)->meta;
+    GstMeta *fingerprint = &gst_buffer_get_cht_fingerprint_meta_for_id(buf, 3)->meta;
+    for (auto [w, h] : {std::pair{0, 240}, std::pair{320, 0}}) {
+        GstBuffer *dest = gst_buffer_new();
+        EXPECT_FALSE(transform(track, w, h, dest)) << w << "x" << h;
+        EXPECT_FALSE(transform(fingerprint, w, h, dest)) << w << "x" << h;
+        EXPECT_EQ(gst_buffer_get_n_cht_track_metas(dest), 0u);
+        EXPECT_EQ(gst_buffer_get_cht_fingerprint_meta_for_id(dest, 3), nullptr);
+        gst_buffer_unref(dest);
+    }
+    GstBuffer *dest = gst_buffer_new();
+    ASSERT_TRUE(transform(track, 300, 200, dest));
+    ASSERT_TRUE(transform(fingerprint, 300, 200, dest));
+    const GstChtTrackMeta *t = gst_buffer_get_cht_track_meta(dest, 3);
+    const GstChtFingerprintMeta *f = gst_buffer_get_cht_fingerprint_meta_for_id(dest, 3);
+    ASSERT_NE(t, nullptr);
+    ASSERT_NE(f, nullptr);
+    // 640/300 and 480/200: 10 -> 21, 20 -> 48, 30 -> 64, 40 -> 96.
+    EXPECT_EQ(boxOf(t), std::make_tuple(21, 48, 64, 96));
+    EXPECT_EQ(std::make_tuple(f->x, f->y, f->width, f->height), boxOf(t));
     gst_buffer_unref(dest);
     gst_buffer_unref(buf);
 }

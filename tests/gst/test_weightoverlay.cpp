@@ -196,6 +196,27 @@ TEST_P(Regions, OnlyTheChosenRegionChanges)
 
 INSTANTIATE_TEST_SUITE_P(Formats, Regions, kAllFormats, formatTestName);
 
+// weight-region=frame draws the grid target's weights over the frame: with grid-target set to
+// an id that is not present it draws nothing (it once showed the lowest id's weights, a target
+// nobody asked for); with the id present, or grid-target=0, it draws.
+TEST(WeightOverlay, FrameRegionShowsOnlyTheGridTargetsWeights)
+{
+    auto spec = smallScene(2);
+    cht::synth::SequenceGenerator probe(spec);
+    const std::vector<Box> starts{probe.truth(0, 0), probe.truth(1, 0)};
+    for (const auto &[target, draws] :
+        {std::pair{"0", true}, std::pair{"2", true}, std::pair{"7", false}}) {
+        OverlayRun run(std::string("draw-boxes=false weight-region=frame grid-target=") + target,
+            PixelFormat::RGB, starts, spec);
+        std::vector<std::uint8_t> in;
+        GstBuffer *out = run.step(0, &in);
+        ASSERT_NE(gst_buffer_get_cht_fingerprint_meta_for_id(out, 1), nullptr);
+        ASSERT_NE(gst_buffer_get_cht_fingerprint_meta_for_id(out, 2), nullptr);
+        EXPECT_EQ(bytesOf(out) != in, draws) << "grid-target=" << target;
+        gst_buffer_unref(out);
+    }
+}
+
 TEST(WeightOverlay, BoxesFromRoiMetaAloneWithStableIdColours)
 {
     // As behind cvtracker: ROI meta, no fingerprint. Boxes are drawn in the id's colour.

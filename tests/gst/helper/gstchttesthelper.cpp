@@ -90,4 +90,4 @@ static gboolean plugin_init(GstPlugin *plugin)
 
 GST_PLUGIN_DEFINE(GST_VERSION_MAJOR, GST_VERSION_MINOR, chttesthelper,
     "Test helpers of colorhisttrack (never installed)", plugin_init, "0.1.0", "LGPL",
-    "colorhisttrack-tests", "https://www.iosb.fraunhofer.de/")
+    "colorhisttrack-tests", PACKAGE_ORIGIN)
