@@ -8,7 +8,7 @@
 
 #include <glib-object.h>
 
-#define CHT_DEFINE_ENUM_TYPE(function, typeName, ...)                                             \
+#define CHT_DEFINE_ENUM_TYPE(function, typeName, ...)                                              \
     GType function(void)                                                                           \
     {                                                                                              \
         static GType type = 0;                                                                     \
