@@ -289,17 +289,20 @@ struct LiveRun {
 // (the issue measured 63 ms with its settings): the element cannot keep up without help.
 constexpr const char *kHeavy = "template=false search-radius=32";
 
-// 200 targets, 1280x720 at 30 fps from a live videotestsrc, `seconds` of stream, appsink
-// synchronised with QoS events on (as video sinks have by default).
-LiveRun runLive(const std::string &trackerOptions, int seconds, const char *base = kHeavy)
+// 200 targets, 1280x720 at `fps` (30) from a live videotestsrc, `seconds` of stream (or
+// `frames` frames when set), appsink synchronised with QoS events on (as video sinks have by
+// default).
+LiveRun runLive(const std::string &trackerOptions, int seconds, const char *base = kHeavy,
+    int fps = 30, int frames = 0)
 {
     std::string roi;
     for (int i = 0; i < 200; ++i)
         roi += (i ? ";" : "") + std::to_string(20 + (i % 20) * 62) + ","
             + std::to_string(20 + (i / 20) * 68) + ",30,30";
-    const std::string launch
-        = "videotestsrc is-live=true pattern=ball num-buffers=" + std::to_string(seconds * 30)
-        + " ! video/x-raw,format=RGB,width=1280,height=720,framerate=30/1"
+    const std::string launch = "videotestsrc is-live=true pattern=ball num-buffers="
+        + std::to_string(frames > 0 ? frames : seconds * fps)
+        + " ! video/x-raw,format=RGB,width=1280,height=720,framerate=" + std::to_string(fps)
+        + "/1"
           " ! colorhisttrack name=t updates=none "
         + base + " roi=\"" + roi + "\" " + trackerOptions
         + " ! appsink name=sink sync=true qos=true max-buffers=4 emit-signals=false";
@@ -422,34 +425,18 @@ TEST_F(LiveLateness, QosAndTimeBudgetKeepLatenessBounded)
     expectBounded(run);
 }
 
+// Without QoS or a budget each frame waits for the last, so the lateness grows by about
+// (frame cost - frame time) per frame and nothing is dropped. A source of 1000 frames a second
+// makes that so on any machine (no machine tracks 200 targets at 1280x720 in a millisecond):
+// the last of 40 frames is later than the first by at least 20 frame times.
 TEST_F(LiveLateness, BothOffFallsBehind)
 {
-    // Noted, not asserted: without QoS or a budget each frame waits for the last, so the
-    // lateness grows by about (frame cost - frame time) per frame.
-    const LiveRun run = runLive("qos=false", 2);
+    const LiveRun run = runLive("qos=false", 0, kHeavy, 1000, 40);
     printRun("qos=off, no budget", run);
     EXPECT_EQ(run.qosMessages, 0);
-    EXPECT_EQ(run.frames, 60); // nothing dropped
-}
-
-// The figures of docs/benchmarks.md: CHT_LIVE_MEASURE=1 runs the four combinations for
-// CHT_LIVE_SECONDS (10) s each, with CHT_LIVE_BASE's tracker options (the heavy ones above;
-// "default" for the element's defaults), and prints them. Skipped otherwise.
-TEST_F(LiveLateness, Measure)
-{
-    if (!g_getenv("CHT_LIVE_MEASURE"))
-        GTEST_SKIP() << "set CHT_LIVE_MEASURE=1 to measure";
-    const char *secondsText = g_getenv("CHT_LIVE_SECONDS");
-    const int seconds = secondsText && atoi(secondsText) > 0 ? atoi(secondsText) : 10;
-    const char *baseText = g_getenv("CHT_LIVE_BASE");
-    const std::string base = !baseText       ? kHeavy
-        : std::string(baseText) == "default" ? ""
-                                             : baseText;
-    std::printf("200 targets, 1280x720 at 30 fps live, %d s each, tracker options \"%s\"\n",
-        seconds, base.c_str());
-    for (const char *options :
-        {"qos=false", "qos=true", "qos=false time-budget=20", "qos=true time-budget=20"})
-        printRun(options, runLive(options, seconds, base.c_str()));
+    EXPECT_EQ(run.frames, 40); // nothing dropped
+    ASSERT_EQ(run.samples.size(), 40u);
+    EXPECT_GT(run.samples.back().second - run.samples.front().second, 0.020);
 }
 
 int main(int argc, char **argv)
