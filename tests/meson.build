@@ -32,6 +32,14 @@ if build_gst
     args : [meson.project_source_root()], suite : 'style', timeout : 120)
 endif
 
+# clang's thread-safety analysis over gst/ (whatever compiler built it): a field guarded by a
+# mutex (CHT_GUARDED_BY) touched without it fails. About a minute on the loaded 2-core machine.
+clang_cxx = find_program('clang++', required : false)
+if build_gst and clang_cxx.found()
+  test('thread-safety', find_program('check-thread-safety.sh'),
+    args : [meson.project_build_root(), clang_cxx.full_path()], suite : 'style', timeout : 600)
+endif
+
 clang_format = find_program('clang-format', required : false)
 if clang_format.found()
   # clang-format runs once per file: on the loaded 2-core machine that can take over a minute.

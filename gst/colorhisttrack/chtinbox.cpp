@@ -84,7 +84,7 @@ void CommandInbox::replace(const std::vector<cht::Box> &boxes, const std::string
 
 void CommandInbox::replace(std::vector<BoxRequest> boxes, const std::string &origin)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     queue_.clear();
     // The ids of a replacement that never reached a frame were seen by nobody: when no id was
     // handed out since, the new replacement takes them again.
@@ -100,7 +100,7 @@ void CommandInbox::replace(std::vector<BoxRequest> boxes, const std::string &ori
 std::uint32_t CommandInbox::add(const BoxRequest &request, const std::string &origin,
     std::string *problem, std::uint32_t requestId)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     const bool sized = frameWidth_ > 0 && frameHeight_ > 0;
     // Pixel coordinates must fit an int, normalised ones a sane multiple of the frame.
     const double limit = request.normalized ? 1e3 : 1e9;
@@ -141,7 +141,7 @@ std::uint32_t CommandInbox::add(const BoxRequest &request, const std::string &or
 
 void CommandInbox::setMaxTargets(std::size_t maxTargets)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     maxTargets_ = maxTargets;
 }
 
@@ -161,7 +161,7 @@ std::size_t CommandInbox::expectedTargets() const
 
 bool CommandInbox::remove(std::uint32_t id, const std::string &origin)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     bool known = std::any_of(
         published_.begin(), published_.end(), [id](const auto &b) { return b.first == id; });
     // A target still waiting for its first frame is simply taken out of the queue.
@@ -178,7 +178,7 @@ bool CommandInbox::remove(std::uint32_t id, const std::string &origin)
 
 void CommandInbox::clear(const std::string &origin)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     // Like a replacement by nothing, except that the roi property is left as it is.
     queue_.clear();
     replacing_ = false;
@@ -188,7 +188,7 @@ void CommandInbox::clear(const std::string &origin)
 
 Drag::Action CommandInbox::pointerPress(int button, double x, double y)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     Drag::Action action = drag_.press(button, x, y, published_);
     if (action.kind == Drag::Action::Kind::Remove)
         queue_.push_back(Command{Command::Kind::Remove, action.id, {}, "mouse"});
@@ -197,7 +197,7 @@ Drag::Action CommandInbox::pointerPress(int button, double x, double y)
 
 Drag::Action CommandInbox::pointerRelease(int button, double x, double y)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     Drag::Action action = drag_.release(button, x, y);
     if (action.kind == Drag::Action::Kind::Add) {
         action.id = nextId_++;
@@ -209,7 +209,7 @@ Drag::Action CommandInbox::pointerRelease(int button, double x, double y)
 
 std::vector<Command> CommandInbox::take()
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     std::vector<Command> out;
     if (replacing_) {
         out.reserve(replacement_.size() + 1 + queue_.size());
@@ -228,13 +228,13 @@ std::vector<Command> CommandInbox::take()
 
 std::uint32_t CommandInbox::newId()
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     return nextId_++;
 }
 
 void CommandInbox::publish(TargetBoxes boxes, int frameWidth, int frameHeight)
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     published_ = std::move(boxes);
     frameWidth_ = frameWidth;
     frameHeight_ = frameHeight;
@@ -242,13 +242,13 @@ void CommandInbox::publish(TargetBoxes boxes, int frameWidth, int frameHeight)
 
 std::size_t CommandInbox::targetCount() const
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     return published_.size();
 }
 
 void CommandInbox::reset()
 {
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     queue_.clear();
     replacing_ = false;
     replacement_.clear();

@@ -15,6 +15,7 @@
 
 #include "chtboxrequest.h"
 #include "chtdrag.h"
+#include "chtmutex.h"
 #include "colorhisttrack/types.h"
 
 namespace chtgst
@@ -76,20 +77,22 @@ public:
     void reset();
 
 private:
-    mutable std::mutex mutex_; // guards everything below; never held while tracking or posting
-    std::vector<Command> queue_;
-    bool replacing_ = false; // queue_ starts with the latest replacement ...
-    std::vector<BoxRequest> replacement_; // ... of these boxes
-    std::string replacementOrigin_;
-    std::uint32_t replacementFirstId_ = 1; // the id of replacement_[0]
-    std::uint32_t nextId_ = 1; // ids count up from 1 and are never reused within a stream
-    TargetBoxes published_;
-    int frameWidth_ = 0, frameHeight_ = 0;
-    std::size_t maxTargets_ = SIZE_MAX;
-    Drag drag_;
+    mutable Mutex mutex_; // guards everything below; never held while tracking or posting
+    std::vector<Command> queue_ CHT_GUARDED_BY(mutex_);
+    bool replacing_ CHT_GUARDED_BY(mutex_) = false; // queue_ starts with the latest replacement ...
+    std::vector<BoxRequest> replacement_ CHT_GUARDED_BY(mutex_); // ... of these boxes
+    std::string replacementOrigin_ CHT_GUARDED_BY(mutex_);
+    std::uint32_t replacementFirstId_ CHT_GUARDED_BY(mutex_) = 1; // the id of replacement_[0]
+    std::uint32_t nextId_ CHT_GUARDED_BY(mutex_)
+        = 1; // ids count up from 1 and are never reused within a stream
+    TargetBoxes published_ CHT_GUARDED_BY(mutex_);
+    int frameWidth_ CHT_GUARDED_BY(mutex_) = 0;
+    int frameHeight_ CHT_GUARDED_BY(mutex_) = 0;
+    std::size_t maxTargets_ CHT_GUARDED_BY(mutex_) = SIZE_MAX;
+    Drag drag_ CHT_GUARDED_BY(mutex_);
 
     // The targets there will be once the queue is applied (mutex_ held).
-    std::size_t expectedTargets() const;
+    std::size_t expectedTargets() const CHT_REQUIRES(mutex_);
 };
 
 } // namespace chtgst

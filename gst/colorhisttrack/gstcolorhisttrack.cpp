@@ -122,9 +122,9 @@ struct GstColorHistTrackPrivate {
     // Lock order: settingsMutex, then the inbox's own. Neither is held while tracking, and no
     // lock is held while a message is posted (a bus handler may set properties or emit
     // signals).
-    std::mutex settingsMutex;
-    Settings settings; // guarded by settingsMutex
-    std::string roi; // the roi property's text; guarded by settingsMutex
+    chtgst::Mutex settingsMutex;
+    Settings settings CHT_GUARDED_BY(settingsMutex);
+    std::string roi CHT_GUARDED_BY(settingsMutex); // the roi property's text
     // Refused settings (a malformed roi), kept while the element has no bus (gst-launch
     // sets properties before it adds the element to the pipeline).
     chtgst::SettingWarnings warnings;
@@ -170,7 +170,7 @@ void resetStream(GstColorHistTrack *self)
     priv->state = State{};
     priv->inbox.reset();
     priv->live.reset();
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
+    chtgst::MutexLocker lock(priv->settingsMutex);
     if (auto boxes = chtgst::parseRoi(priv->roi, nullptr); boxes && !boxes->empty())
         priv->inbox.replace(std::move(*boxes));
 }
@@ -186,7 +186,10 @@ static void gst_color_hist_track_qos_set(GObject *object, GParamSpec *, gpointer
 static void gst_color_hist_track_init(GstColorHistTrack *self)
 {
     self->priv = new GstColorHistTrackPrivate();
-    self->priv->inbox.setMaxTargets(self->priv->settings.maxTargets);
+    {
+        chtgst::MutexLocker lock(self->priv->settingsMutex); // no other thread has it yet
+        self->priv->inbox.setMaxTargets(self->priv->settings.maxTargets);
+    }
     gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
     // Never passthrough: the element adds metadata to every buffer.
     gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), FALSE);
@@ -227,21 +230,22 @@ static void gst_color_hist_track_set_property(
         }
         const std::size_t count = boxes->size();
         {
-            std::lock_guard<std::mutex> lock(priv->settingsMutex);
+            chtgst::MutexLocker lock(priv->settingsMutex);
             priv->roi = roi;
             priv->inbox.replace(std::move(*boxes));
         }
         GST_INFO_OBJECT(self, "roi set to \"%s\" (%zu boxes)", shortened(roi, 200).c_str(), count);
         return;
     }
-    chtgst::Refusal refusal; // no row of colorhisttrack's refuses
-    if (chtgst::propertyTable().set(prop_id, priv->settings, priv->settingsMutex, value, &refusal)
-        == chtgst::PropertyTable<chtgst::Settings>::Set::NotInTable) {
+    const chtgst::PropertyRow<chtgst::Settings> *row = chtgst::propertyTable().row(prop_id);
+    if (!row) {
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
         return;
     }
     {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
+        chtgst::Refusal refusal; // no row of colorhisttrack's refuses
+        row->set(priv->settings, value, &refusal);
         priv->inbox.setMaxTargets(priv->settings.maxTargets);
     }
     GST_DEBUG_OBJECT(self, "property %s changed", pspec->name);
@@ -261,12 +265,17 @@ static void gst_color_hist_track_get_property(
         return;
     }
     if (prop_id == PROP_ROI) {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
         g_value_set_string(value, priv->roi.c_str());
         return;
     }
-    if (!chtgst::propertyTable().get(prop_id, priv->settings, priv->settingsMutex, object, value))
+    const chtgst::PropertyRow<chtgst::Settings> *row = chtgst::propertyTable().row(prop_id);
+    if (!row) {
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+        return;
+    }
+    chtgst::MutexLocker lock(priv->settingsMutex);
+    row->get(priv->settings, value);
 }
 
 // Action signal handlers: any thread; the change applies from the next frame.
@@ -685,7 +694,7 @@ static GstFlowReturn gst_color_hist_track_transform_ip(GstBaseTransform *trans, 
     priv->live.onBuffer(trans);
     Settings settings;
     {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
         settings = priv->settings;
     }
     GstVideoFrame frame;

@@ -9,11 +9,12 @@
 #include <gst/gst.h>
 
 #include <functional>
-#include <mutex>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "chtmutex.h"
 
 namespace chtgst
 {
@@ -85,36 +86,6 @@ public:
         if (id < firstId_ || id - firstId_ >= rows_.size())
             return nullptr;
         return &rows_[id - firstId_];
-    }
-
-    enum class Set { Taken, Refused, NotInTable };
-
-    // set_property: writes the value through its row under `mutex`.
-    template <typename Mutex>
-    Set set(guint id, S &settings, Mutex &mutex, const GValue *value, Refusal *refusal) const
-    {
-        const PropertyRow<S> *r = row(id);
-        if (!r || !r->set)
-            return Set::NotInTable;
-        std::lock_guard<Mutex> lock(mutex);
-        return r->set(settings, value, refusal) ? Set::Taken : Set::Refused;
-    }
-
-    // get_property: a counter from the element, a setting under `mutex`; false when the table
-    // does not hold a readable row of that id.
-    template <typename Mutex>
-    bool get(guint id, const S &settings, Mutex &mutex, GObject *element, GValue *value) const
-    {
-        const PropertyRow<S> *r = row(id);
-        if (r && r->read) {
-            r->read(element, value);
-            return true;
-        }
-        if (!r || !r->get)
-            return false;
-        std::lock_guard<Mutex> lock(mutex);
-        r->get(settings, value);
-        return true;
     }
 
     const std::vector<PropertyRow<S>> &rows() const { return rows_; }
@@ -283,7 +254,8 @@ PropertyRow<S> uint64Counter(
 
 // An element's set_property and get_property when every property is its table's:
 //   gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
-// `privOf(object)` is the element's private struct, with `settings` and `settingsMutex`, and
+// `privOf(object)` is the element's private struct, with `settings` guarded by `settingsMutex`
+// (a chtgst::Mutex), and
 // `warnings` (a SettingWarnings) where a row may refuse a value: a refused value is warned
 // about there; an id the table does not hold is GLib's invalid-property warning.
 template <typename P, typename = void> struct HasWarnings : std::false_type {
@@ -297,27 +269,39 @@ void setProperty(GObject *object, guint id, const GValue *value, GParamSpec *psp
 {
     auto *priv = privOf(object);
     using Priv = std::remove_pointer_t<decltype(priv)>;
-    Refusal refusal;
-    using Set = typename std::remove_reference_t<decltype(table())>::Set;
-    switch (table().set(id, priv->settings, priv->settingsMutex, value, &refusal)) {
-    case Set::Taken:
-        break;
-    case Set::Refused:
-        if constexpr (HasWarnings<Priv>::value)
-            priv->warnings.warn(GST_ELEMENT(object), refusal.text, refusal.detail);
-        break;
-    case Set::NotInTable:
+    const auto *row = table().row(id);
+    if (!row || !row->set) {
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
-        break;
+        return;
+    }
+    Refusal refusal;
+    bool taken;
+    {
+        MutexLocker lock(priv->settingsMutex);
+        taken = row->set(priv->settings, value, &refusal);
+    }
+    if constexpr (HasWarnings<Priv>::value) {
+        if (!taken)
+            priv->warnings.warn(GST_ELEMENT(object), refusal.text, refusal.detail);
     }
 }
 
+// Counter rows read without the settings lock (they take the element's own).
 template <auto table, auto privOf>
 void getProperty(GObject *object, guint id, GValue *value, GParamSpec *pspec)
 {
     auto *priv = privOf(object);
-    if (!table().get(id, priv->settings, priv->settingsMutex, object, value))
+    const auto *row = table().row(id);
+    if (row && row->read) {
+        row->read(object, value);
+        return;
+    }
+    if (!row || !row->get) {
         G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+        return;
+    }
+    MutexLocker lock(priv->settingsMutex);
+    row->get(priv->settings, value);
 }
 
 } // namespace chtgst

@@ -48,7 +48,7 @@ void SettingWarnings::warn(GstElement *element, const std::string &text, const s
         g_warning("%s: %s", elementName(element), text.c_str());
     else
         g_warning("%s: %s (%s)", elementName(element), text.c_str(), detail.c_str());
-    std::lock_guard<std::mutex> lock(mutex_);
+    chtgst::MutexLocker lock(mutex_);
     pending_.push_back({text, detail});
 }
 
@@ -58,7 +58,7 @@ void SettingWarnings::postPending(GstElement *element)
         return;
     std::vector<Pending> pending;
     {
-        std::lock_guard<std::mutex> lock(mutex_);
+        chtgst::MutexLocker lock(mutex_);
         pending.swap(pending_);
     }
     for (const Pending &p : pending)

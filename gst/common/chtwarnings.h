@@ -8,9 +8,10 @@
 
 #include <gst/gst.h>
 
-#include <mutex>
 #include <string>
 #include <vector>
+
+#include "chtmutex.h"
 
 namespace chtgst
 {
@@ -27,8 +28,8 @@ private:
     struct Pending {
         std::string text, detail;
     };
-    std::mutex mutex_;
-    std::vector<Pending> pending_;
+    Mutex mutex_;
+    std::vector<Pending> pending_ CHT_GUARDED_BY(mutex_);
 };
 
 } // namespace chtgst

@@ -242,12 +242,14 @@ std::uint64_t signingNow()
 struct GstMavlinkCameraPrivate {
     // settingsMutex and trackMutex are never held together, nor while posting a message or
     // pushing an event.
-    std::mutex settingsMutex;
-    Settings settings;
-    std::mutex trackMutex;
-    mav::TrackState track{kRequestTimeout}; // what the ground station asked for and got
-    int width = 0, height = 0; // of the negotiated caps (trackMutex)
-    double framerate = 0; // trackMutex
+    chtgst::Mutex settingsMutex;
+    Settings settings CHT_GUARDED_BY(settingsMutex);
+    chtgst::Mutex trackMutex;
+    // What the ground station asked for and got.
+    mav::TrackState track CHT_GUARDED_BY(trackMutex){kRequestTimeout};
+    int width CHT_GUARDED_BY(trackMutex) = 0; // of the negotiated caps
+    int height CHT_GUARDED_BY(trackMutex) = 0;
+    double framerate CHT_GUARDED_BY(trackMutex) = 0;
     chtgst::SettingWarnings warnings; // refused values, kept until there is a bus
     Counters counters;
     std::atomic<guint> boundPort{0};
@@ -351,7 +353,7 @@ void reply(GstMavlinkCamera *self, const Sender &to, std::uint32_t id,
 
 mav::CameraTrackingImageStatus currentStatus(GstMavlinkCameraPrivate *priv)
 {
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    chtgst::MutexLocker lock(priv->trackMutex);
     return priv->track.status();
 }
 
@@ -369,7 +371,7 @@ mav::CameraInformation cameraInformation(GstMavlinkCameraPrivate *priv)
         info.flags |= mav::kCapVideoStream;
     info.vendorName = "colorhisttrack";
     info.modelName = "mavlinkcamera";
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    chtgst::MutexLocker lock(priv->trackMutex);
     info.resolutionH = static_cast<std::uint16_t>(priv->width);
     info.resolutionV = static_cast<std::uint16_t>(priv->height);
     return info;
@@ -387,7 +389,7 @@ mav::VideoStreamInformation videoStreamInformation(GstMavlinkCameraPrivate *priv
     v.count = 1;
     v.name = "colorhisttrack";
     v.uri = uri;
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    chtgst::MutexLocker lock(priv->trackMutex);
     v.resolutionH = static_cast<std::uint16_t>(priv->width);
     v.resolutionV = static_cast<std::uint16_t>(priv->height);
     v.framerate = static_cast<float>(priv->framerate);
@@ -403,7 +405,7 @@ gboolean pushUpstream(GstMavlinkCamera *self, GstEvent *event)
 
 double statusRate(GstMavlinkCameraPrivate *priv)
 {
-    std::lock_guard<std::mutex> lock(priv->settingsMutex);
+    chtgst::MutexLocker lock(priv->settingsMutex);
     return priv->settings.statusRate;
 }
 
@@ -421,7 +423,7 @@ std::optional<mav::Result> startTracking(GstMavlinkCamera *self, const mav::Comm
     GstMavlinkCameraPrivate *priv = self->priv;
     const guint requestId = priv->nextRequestId++;
     {
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         if (priv->width <= 0)
             return mav::Result::TemporarilyRejected; // no frame size yet
         // The box colorhisttrack will make of it: the same numbers through the same rounding
@@ -443,7 +445,7 @@ std::optional<mav::Result> startTracking(GstMavlinkCamera *self, const mav::Comm
             gst_cht_command_event_new_add_request(
                 x0, y0, x1 - x0, y1 - y0, TRUE, "mavlink", requestId))) {
         GST_WARNING_OBJECT(self, "no colorhisttrack upstream took the target");
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         priv->track.cancel(requestId);
         return mav::Result::Failed;
     }
@@ -462,7 +464,7 @@ mav::Result stopTracking(GstMavlinkCamera *self)
     std::uint32_t id = 0;
     std::optional<mav::TrackState::Finished> dropped;
     {
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         id = priv->track.stop(dropped);
     }
     if (dropped) {
@@ -570,7 +572,7 @@ std::optional<mav::Result> handleCommand(
             return mav::Result::Denied;
         }
         {
-            std::lock_guard<std::mutex> lock(priv->settingsMutex);
+            chtgst::MutexLocker lock(priv->settingsMutex);
             priv->settings.statusRate = *rate;
         }
         // An interval asks for the stream even while idle; 0 is the default (while tracking).
@@ -606,7 +608,7 @@ std::optional<mav::Result> handleCommand(
         }
         int width, height;
         {
-            std::lock_guard<std::mutex> lock(priv->trackMutex);
+            chtgst::MutexLocker lock(priv->trackMutex);
             if (priv->width <= 0)
                 return mav::Result::TemporarilyRejected;
             width = priv->width;
@@ -665,7 +667,7 @@ void finishRequest(GstMavlinkCamera *self)
     GstMavlinkCameraPrivate *priv = self->priv;
     std::optional<mav::TrackState::Finished> done;
     {
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         done = priv->track.finish(Clock::now());
     }
     if (!done)
@@ -979,7 +981,7 @@ void reopenSerial(GstMavlinkCamera *self)
 
 bool tracking(GstMavlinkCameraPrivate *priv)
 {
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    chtgst::MutexLocker lock(priv->trackMutex);
     return priv->track.phase() != mav::TrackState::Phase::Idle;
 }
 
@@ -1066,11 +1068,11 @@ static gboolean gst_mavlink_camera_start(GstBaseTransform *trans)
     auto *self = GST_MAVLINK_CAMERA(trans);
     GstMavlinkCameraPrivate *priv = self->priv;
     {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
         priv->active = priv->settings;
     }
     {
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         priv->track = mav::TrackState{kRequestTimeout};
     }
     priv->idleStatus = false;
@@ -1137,7 +1139,7 @@ static gboolean gst_mavlink_camera_set_caps(GstBaseTransform *trans, GstCaps *in
         GST_ERROR_OBJECT(self, "invalid caps %" GST_PTR_FORMAT, incaps);
         return FALSE;
     }
-    std::lock_guard<std::mutex> lock(self->priv->trackMutex);
+    chtgst::MutexLocker lock(self->priv->trackMutex);
     self->priv->width = GST_VIDEO_INFO_WIDTH(&info);
     self->priv->height = GST_VIDEO_INFO_HEIGHT(&info);
     self->priv->framerate = GST_VIDEO_INFO_FPS_D(&info) > 0
@@ -1157,7 +1159,7 @@ static void handleResult(GstMavlinkCamera *self, const GstChtCommandResult &r)
                                                                       : mav::Outcome::Failed;
     std::uint32_t remove = 0;
     {
-        std::lock_guard<std::mutex> lock(priv->trackMutex);
+        chtgst::MutexLocker lock(priv->trackMutex);
         remove = priv->track.answer(r.request_id, outcome, r.id);
     }
     if (outcome == mav::Outcome::Started)
@@ -1184,7 +1186,7 @@ static GstFlowReturn gst_mavlink_camera_transform_ip(GstBaseTransform *trans, Gs
 {
     auto *self = GST_MAVLINK_CAMERA(trans);
     GstMavlinkCameraPrivate *priv = self->priv;
-    std::lock_guard<std::mutex> lock(priv->trackMutex);
+    chtgst::MutexLocker lock(priv->trackMutex);
     mav::TrackState &t = priv->track;
     const gint ourId = static_cast<gint>(t.targetId());
     std::optional<mav::NormalBox> ours;

@@ -137,8 +137,8 @@ struct State {
 } // namespace
 
 struct GstChtMetaPublishPrivate {
-    std::mutex settingsMutex; // guards settings; never held while posting
-    Settings settings;
+    chtgst::Mutex settingsMutex; // never held while posting
+    Settings settings CHT_GUARDED_BY(settingsMutex);
     State state;
     std::atomic<guint64> published{0};
     std::atomic<guint64> dropped{0};
@@ -459,7 +459,7 @@ static gboolean gst_cht_meta_publish_start(GstBaseTransform *trans)
     auto *self = GST_CHT_META_PUBLISH(trans);
     Settings s;
     {
-        std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
+        chtgst::MutexLocker lock(self->priv->settingsMutex);
         s = self->priv->settings;
     }
     State &st = self->priv->state;

@@ -98,10 +98,10 @@ struct State {
 
 struct GstTileServoPrivate {
     // The two locks are never held together; no lock is held while posting.
-    std::mutex settingsMutex;
-    Settings settings;
-    std::mutex stateMutex;
-    State state;
+    chtgst::Mutex settingsMutex;
+    Settings settings CHT_GUARDED_BY(settingsMutex);
+    chtgst::Mutex stateMutex;
+    State state CHT_GUARDED_BY(stateMutex);
     chtgst::SettingWarnings warnings;
 };
 
@@ -186,7 +186,7 @@ static gboolean gst_tile_servo_start(GstBaseSink *sink)
     std::string path;
     guint rate;
     {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
         path = priv->settings.device;
         rate = priv->settings.baudRate;
     }
@@ -205,7 +205,7 @@ static gboolean gst_tile_servo_start(GstBaseSink *sink)
             ("%s: %s", call, g_strerror(err)));
         return FALSE;
     }
-    std::lock_guard<std::mutex> lock(priv->stateMutex);
+    chtgst::MutexLocker lock(priv->stateMutex);
     priv->state = State{};
     gst_video_info_init(&priv->state.info);
     priv->state.fd = fd;
@@ -218,7 +218,7 @@ static gboolean gst_tile_servo_start(GstBaseSink *sink)
 static gboolean gst_tile_servo_stop(GstBaseSink *sink)
 {
     auto *self = GST_TILE_SERVO(sink);
-    std::lock_guard<std::mutex> lock(self->priv->stateMutex);
+    chtgst::MutexLocker lock(self->priv->stateMutex);
     if (self->priv->state.fd >= 0)
         ::close(self->priv->state.fd);
     self->priv->state.fd = -1;
@@ -233,7 +233,7 @@ static gboolean gst_tile_servo_set_caps(GstBaseSink *sink, GstCaps *caps)
         GST_ERROR_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, caps);
         return FALSE;
     }
-    std::lock_guard<std::mutex> lock(self->priv->stateMutex);
+    chtgst::MutexLocker lock(self->priv->stateMutex);
     self->priv->state.info = info;
     self->priv->state.hasInfo = true;
     return TRUE;
@@ -245,13 +245,13 @@ static GstFlowReturn gst_tile_servo_render(GstBaseSink *sink, GstBuffer *buf)
     GstTileServoPrivate *priv = self->priv;
     Settings s;
     {
-        std::lock_guard<std::mutex> lock(priv->settingsMutex);
+        chtgst::MutexLocker lock(priv->settingsMutex);
         s = priv->settings;
     }
     std::string warning, info;
     GstMessage *message = nullptr;
     {
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
+        chtgst::MutexLocker lock(priv->stateMutex);
         State &st = priv->state;
         if (!st.hasInfo)
             return GST_FLOW_NOT_NEGOTIATED;
@@ -367,7 +367,7 @@ template <typename F> auto stateRead(F field)
 {
     return [field](GObject *e) {
         GstTileServoPrivate *priv = GST_TILE_SERVO(e)->priv;
-        std::lock_guard<std::mutex> lock(priv->stateMutex);
+        chtgst::MutexLocker lock(priv->stateMutex);
         return field(priv->state);
     };
 }
@@ -461,7 +461,10 @@ static GstTileServoPrivate *privOf(GObject *object)
 static void gst_tile_servo_init(GstTileServo *self)
 {
     self->priv = new GstTileServoPrivate();
-    gst_video_info_init(&self->priv->state.info);
+    {
+        chtgst::MutexLocker lock(self->priv->stateMutex); // no other thread has it yet
+        gst_video_info_init(&self->priv->state.info);
+    }
     // The control loop wants the byte as soon as the frame is tracked, not at its PTS.
     gst_base_sink_set_sync(GST_BASE_SINK(self), FALSE);
 }
@@ -469,8 +472,11 @@ static void gst_tile_servo_init(GstTileServo *self)
 static void gst_tile_servo_finalize(GObject *object)
 {
     auto *self = GST_TILE_SERVO(object);
-    if (self->priv->state.fd >= 0)
-        ::close(self->priv->state.fd);
+    {
+        chtgst::MutexLocker lock(self->priv->stateMutex); // no other thread has it any more
+        if (self->priv->state.fd >= 0)
+            ::close(self->priv->state.fd);
+    }
     delete self->priv;
     self->priv = nullptr;
     G_OBJECT_CLASS(gst_tile_servo_parent_class)->finalize(object);

@@ -100,8 +100,8 @@ Rgb idColor(guint id)
 } // namespace
 
 struct GstWeightOverlayPrivate {
-    std::mutex settingsMutex;
-    Settings settings;
+    chtgst::Mutex settingsMutex;
+    Settings settings CHT_GUARDED_BY(settingsMutex);
 };
 
 struct _GstWeightOverlay {
@@ -322,7 +322,7 @@ static GstFlowReturn gst_weight_overlay_transform_frame_ip(
     auto *self = GST_WEIGHT_OVERLAY(filter);
     Settings s;
     {
-        std::lock_guard<std::mutex> lock(self->priv->settingsMutex);
+        chtgst::MutexLocker lock(self->priv->settingsMutex);
         s = self->priv->settings;
     }
     GstBuffer *buf = frame->buffer;
