@@ -205,6 +205,11 @@ static void gst_color_hist_track_finalize(GObject *object)
     G_OBJECT_CLASS(gst_color_hist_track_parent_class)->finalize(object);
 }
 
+static GstColorHistTrackPrivate *privOf(GObject *object)
+{
+    return GST_COLOR_HIST_TRACK(object)->priv;
+}
+
 static void gst_color_hist_track_set_property(
     GObject *object, guint prop_id, const GValue *value, GParamSpec *pspec)
 {
@@ -237,15 +242,9 @@ static void gst_color_hist_track_set_property(
         GST_INFO_OBJECT(self, "roi set to \"%s\" (%zu boxes)", shortened(roi, 200).c_str(), count);
         return;
     }
-    const chtgst::PropertyRow<chtgst::Settings> *row = chtgst::propertyTable().row(prop_id);
-    if (!row) {
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        return;
-    }
+    chtgst::setProperty<chtgst::propertyTable, privOf>(object, prop_id, value, pspec);
     {
         chtgst::MutexLocker lock(priv->settingsMutex);
-        chtgst::Refusal refusal; // no row of colorhisttrack's refuses
-        row->set(priv->settings, value, &refusal);
         priv->inbox.setMaxTargets(priv->settings.maxTargets);
     }
     GST_DEBUG_OBJECT(self, "property %s changed", pspec->name);
@@ -269,13 +268,7 @@ static void gst_color_hist_track_get_property(
         g_value_set_string(value, priv->roi.c_str());
         return;
     }
-    const chtgst::PropertyRow<chtgst::Settings> *row = chtgst::propertyTable().row(prop_id);
-    if (!row) {
-        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-        return;
-    }
-    chtgst::MutexLocker lock(priv->settingsMutex);
-    row->get(priv->settings, value);
+    chtgst::getProperty<chtgst::propertyTable, privOf>(object, prop_id, value, pspec);
 }
 
 // Action signal handlers: any thread; the change applies from the next frame.
