@@ -27,3 +27,7 @@ if has_tracking and build_gst
     dependencies : [metrics_dep, synth_dep, bench_opencv, thread_dep, gst_dep, gstvideo_dep,
       gstapp_bench_dep])
 endif
+
+# chtcost: the core alone on a crowd (no GStreamer, no OpenCV), for callgrind's instruction
+# counts per frame and for comparing two builds' boxes (bench/README.md).
+chtcost = executable('chtcost', 'chtcost.cpp', dependencies : [synth_dep, thread_dep])
