@@ -18,7 +18,9 @@ void CorrelationFilter::transform(const FeatureMap &features, Spectra *out) cons
     const std::size_t plane = static_cast<std::size_t>(features.width) * features.height;
     out->resize(static_cast<std::size_t>(features.channels));
     // The channels are real: two at a time share one complex transform.
-    std::vector<float> a(plane), b(plane, 0.0f);
+    static thread_local std::vector<float> a, b;
+    a.resize(plane);
+    b.resize(plane);
     for (int c = 0; c < features.channels; c += 2) {
         const float *srcA = features.channel(c);
         for (std::size_t i = 0; i < plane; ++i)
@@ -109,7 +111,10 @@ void CorrelationFilter::respond(const FeatureMap &features, std::vector<float> *
 void CorrelationFilter::respond(const Spectra &spectra, std::vector<float> *response) const
 {
     const std::size_t plane = label_.size();
-    std::vector<float> sumRe(plane, 0.0f), sumIm(plane, 0.0f);
+    // Scratch per thread (the tracker calls this several times a frame).
+    static thread_local std::vector<float> sumRe, sumIm;
+    sumRe.assign(plane, 0.0f);
+    sumIm.assign(plane, 0.0f);
     for (std::size_t c = 0; c < spectra.size(); ++c) {
         const Complex *num = numerator_[c].data();
         const Complex *x = spectra[c].data();
@@ -119,15 +124,13 @@ void CorrelationFilter::respond(const Spectra &spectra, std::vector<float> *resp
         }
     }
     const float lambda = static_cast<float>(params_.lambda);
-    std::vector<Complex> sum(plane);
+    static thread_local std::vector<Complex> sum;
+    sum.resize(plane);
     for (std::size_t i = 0; i < plane; ++i) {
         const float d = 1.0f / (denominator_[i] + lambda);
         sum[i] = Complex(sumRe[i] * d, sumIm[i] * d);
     }
-    fft_->inverse(sum);
-    response->resize(plane);
-    for (std::size_t i = 0; i < plane; ++i)
-        (*response)[i] = sum[i].real();
+    fft_->inverseReal(sum, response);
 }
 
 float CorrelationFilter::sampleResponse(

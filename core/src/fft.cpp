@@ -85,42 +85,190 @@ Fft2d::Fft2d(int width, int height)
     makeTables(height_, &twiddleY_, &reverseY_);
 }
 
+namespace
+{
+
+// The fast transform does the reference's arithmetic (referenceFft2d: rows, then columns,
+// radix-2 decimation in time after a bit-reversal permutation) in another order: each 1-D pass
+// runs on split real and imaginary planes whose *rows* are the sequences' elements, so that one
+// butterfly combines two whole rows with one twiddle (contiguous loops the compiler vectorises)
+// instead of two values `step` apart; the bit reversal is folded into the transposes that
+// bring each axis into that layout. Every value goes through the same operations with the same
+// operands, so the results are the reference's, except for the butterflies whose twiddle is
+// 1 (k = 0 of every stage), which skip the product 1 * b - 0 * b': that may change the sign of
+// a zero, never a value (the tests compare with ==, which equates the two zeros).
+struct Planes {
+    std::vector<float> re, im;
+    void resize(std::size_t n)
+    {
+        re.resize(n);
+        im.resize(n);
+    }
+};
+
+// Scratch per thread: a transform is called many times a frame for each target, and
+// allocating its buffers each time cost more than some of its passes.
+Planes &scratchA()
+{
+    static thread_local Planes p;
+    return p;
+}
+Planes &scratchB()
+{
+    static thread_local Planes p;
+    return p;
+}
+
+// `rows` rows of `length` values each, in bit-reversed order: every stage of the radix-2
+// transform along the rows' index, for all `length` columns at once.
+void rowButterflies(
+    float *re, float *im, int rows, int length, const std::vector<Complex> &twiddle, bool inverse)
+{
+    const std::size_t n = static_cast<std::size_t>(length);
+    for (int len = 2; len <= rows; len <<= 1) {
+        const int half = len / 2;
+        const int stride = rows / len;
+        for (int start = 0; start < rows; start += len) {
+            for (int k = 0; k < half; ++k) {
+                float *__restrict ar = re + static_cast<std::size_t>(start + k) * n;
+                float *__restrict ai = im + static_cast<std::size_t>(start + k) * n;
+                float *__restrict br = re + static_cast<std::size_t>(start + k + half) * n;
+                float *__restrict bi = im + static_cast<std::size_t>(start + k + half) * n;
+                if (k == 0) {
+                    for (std::size_t j = 0; j < n; ++j) {
+                        const float tr = br[j], ti = bi[j];
+                        br[j] = ar[j] - tr;
+                        bi[j] = ai[j] - ti;
+                        ar[j] += tr;
+                        ai[j] += ti;
+                    }
+                    continue;
+                }
+                const Complex w = twiddle[static_cast<std::size_t>(k) * stride];
+                const float wr = w.real(), wi = inverse ? -w.imag() : w.imag();
+                for (std::size_t j = 0; j < n; ++j) {
+                    // std::complex's product without the NaN checks (-fcx-limited-range).
+                    const float tr = wr * br[j] - wi * bi[j];
+                    const float ti = wr * bi[j] + wi * br[j];
+                    br[j] = ar[j] - tr;
+                    bi[j] = ai[j] - ti;
+                    ar[j] += tr;
+                    ai[j] += ti;
+                }
+            }
+        }
+    }
+}
+
+} // namespace
+
+template <typename Load> void Fft2d::run(const Load &load, bool inverse) const
+{
+    const int w = width_, h = height_;
+    const std::size_t plane = static_cast<std::size_t>(w) * h;
+    Planes &t = scratchA();
+    Planes &d = scratchB();
+    t.resize(plane);
+    d.resize(plane);
+    // The rows' transforms: column x of the input becomes row reverse(x) of t.
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t at
+                = static_cast<std::size_t>(reverseX_[static_cast<std::size_t>(x)]) * h + y;
+            load(static_cast<std::size_t>(y) * w + x, &t.re[at], &t.im[at]);
+        }
+    rowButterflies(t.re.data(), t.im.data(), w, h, twiddleX_, inverse);
+    // The columns' transforms: back to height rows of width values, row y from row reverse(y).
+    for (int x = 0; x < w; ++x)
+        for (int y = 0; y < h; ++y) {
+            const std::size_t from = static_cast<std::size_t>(x) * h + y;
+            const std::size_t to
+                = static_cast<std::size_t>(reverseY_[static_cast<std::size_t>(y)]) * w + x;
+            d.re[to] = t.re[from];
+            d.im[to] = t.im[from];
+        }
+    rowButterflies(d.re.data(), d.im.data(), h, w, twiddleY_, inverse);
+}
+
 void Fft2d::transform(std::vector<Complex> &data, bool inverse) const
 {
-    for (int y = 0; y < height_; ++y)
-        fft1d(data.data() + static_cast<std::size_t>(y) * width_, width_, 1, twiddleX_, reverseX_,
-            inverse);
-    for (int x = 0; x < width_; ++x)
-        fft1d(data.data() + x, height_, width_, twiddleY_, reverseY_, inverse);
+    run(
+        [&](std::size_t i, float *re, float *im) {
+            *re = data[i].real();
+            *im = data[i].imag();
+        },
+        inverse);
+    const Planes &d = scratchB();
+    const std::size_t plane = data.size();
     if (inverse) {
         const float scale = 1.0f / static_cast<float>(width_ * height_);
-        for (Complex &v : data)
-            v *= scale;
+        for (std::size_t i = 0; i < plane; ++i)
+            data[i] = Complex(d.re[i] * scale, d.im[i] * scale);
+    } else {
+        for (std::size_t i = 0; i < plane; ++i)
+            data[i] = Complex(d.re[i], d.im[i]);
     }
+}
+
+void Fft2d::inverseReal(const std::vector<Complex> &data, std::vector<float> *out) const
+{
+    run(
+        [&](std::size_t i, float *re, float *im) {
+            *re = data[i].real();
+            *im = data[i].imag();
+        },
+        true);
+    const Planes &d = scratchB();
+    const std::size_t plane = data.size();
+    const float scale = 1.0f / static_cast<float>(width_ * height_);
+    out->resize(plane);
+    for (std::size_t i = 0; i < plane; ++i)
+        (*out)[i] = d.re[i] * scale;
 }
 
 void Fft2d::forwardRealPair(
     const float *a, const float *b, std::vector<Complex> *outA, std::vector<Complex> *outB) const
 {
     const std::size_t plane = static_cast<std::size_t>(width_) * height_;
-    std::vector<Complex> z(plane);
-    for (std::size_t i = 0; i < plane; ++i)
-        z[i] = Complex(a[i], b[i]);
-    transform(z, false);
+    run(
+        [&](std::size_t i, float *re, float *im) {
+            *re = a[i];
+            *im = b[i];
+        },
+        false);
+    const Planes &z = scratchB();
     outA->resize(plane);
     outB->resize(plane);
     for (int y = 0; y < height_; ++y) {
         const int ny = y == 0 ? 0 : height_ - y;
         for (int x = 0; x < width_; ++x) {
             const int nx = x == 0 ? 0 : width_ - x;
-            const Complex zk = z[static_cast<std::size_t>(y) * width_ + x];
-            const Complex zn = z[static_cast<std::size_t>(ny) * width_ + nx];
-            // conj Z(-k) = (zn.re, -zn.im)
             const std::size_t at = static_cast<std::size_t>(y) * width_ + x;
-            (*outA)[at] = Complex(0.5f * (zk.real() + zn.real()), 0.5f * (zk.imag() - zn.imag()));
-            // (Z(k) - conj Z(-k)) / 2i = -i/2 (d), d = (zk.re - zn.re, zk.im + zn.im)
-            (*outB)[at] = Complex(0.5f * (zk.imag() + zn.imag()), -0.5f * (zk.real() - zn.real()));
+            const std::size_t mirror = static_cast<std::size_t>(ny) * width_ + nx;
+            const float kr = z.re[at], ki = z.im[at], nr = z.re[mirror], ni = z.im[mirror];
+            // conj Z(-k) = (nr, -ni)
+            (*outA)[at] = Complex(0.5f * (kr + nr), 0.5f * (ki - ni));
+            // (Z(k) - conj Z(-k)) / 2i = -i/2 (d), d = (kr - nr, ki + ni)
+            (*outB)[at] = Complex(0.5f * (ki + ni), -0.5f * (kr - nr));
         }
+    }
+}
+
+void referenceFft2d(std::vector<Complex> &data, int width, int height, bool inverse)
+{
+    std::vector<Complex> twiddleX, twiddleY;
+    std::vector<int> reverseX, reverseY;
+    makeTables(width, &twiddleX, &reverseX);
+    makeTables(height, &twiddleY, &reverseY);
+    for (int y = 0; y < height; ++y)
+        fft1d(data.data() + static_cast<std::size_t>(y) * width, width, 1, twiddleX, reverseX,
+            inverse);
+    for (int x = 0; x < width; ++x)
+        fft1d(data.data() + x, height, width, twiddleY, reverseY, inverse);
+    if (inverse) {
+        const float scale = 1.0f / static_cast<float>(width * height);
+        for (Complex &v : data)
+            v *= scale;
     }
 }
 

@@ -79,6 +79,64 @@ TEST(Fft, RealPairEqualsTwoSeparateTransforms)
     }
 }
 
+TEST(Fft, FastTransformEqualsThePlainRowThenColumnOneExactly)
+{
+    // Fft2d reorders the reference's butterflies (whole rows at a time, split planes); every
+    // value must come out the same, not merely close. Also the real-pair split and the inverse's
+    // real parts, against the same split written out on the reference's transform.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-3, 3);
+    const std::pair<int, int> sizes[]
+        = {{1, 1}, {2, 1}, {1, 8}, {8, 8}, {16, 8}, {8, 32}, {32, 32}, {64, 16}, {64, 64}};
+    for (auto [w, h] : sizes) {
+        const std::size_t n = static_cast<std::size_t>(w) * h;
+        std::vector<Complex> x(n);
+        std::vector<float> a(n), b(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            x[i] = Complex(u(rng), u(rng));
+            a[i] = u(rng);
+            b[i] = u(rng);
+        }
+        Fft2d fft(w, h);
+        for (bool inverse : {false, true}) {
+            std::vector<Complex> fast = x, ref = x;
+            if (inverse)
+                fft.inverse(fast);
+            else
+                fft.forward(fast);
+            referenceFft2d(ref, w, h, inverse);
+            for (std::size_t i = 0; i < n; ++i) {
+                ASSERT_EQ(fast[i].real(), ref[i].real()) << w << "x" << h << " " << i;
+                ASSERT_EQ(fast[i].imag(), ref[i].imag()) << w << "x" << h << " " << i;
+            }
+        }
+        std::vector<float> real;
+        fft.inverseReal(x, &real);
+        std::vector<Complex> ref = x;
+        referenceFft2d(ref, w, h, true);
+        ASSERT_EQ(real.size(), n);
+        for (std::size_t i = 0; i < n; ++i)
+            ASSERT_EQ(real[i], ref[i].real()) << w << "x" << h << " " << i;
+
+        std::vector<Complex> pa, pb, z(n);
+        fft.forwardRealPair(a.data(), b.data(), &pa, &pb);
+        for (std::size_t i = 0; i < n; ++i)
+            z[i] = Complex(a[i], b[i]);
+        referenceFft2d(z, w, h, false);
+        for (int y = 0; y < h; ++y)
+            for (int xx = 0; xx < w; ++xx) {
+                const std::size_t k = static_cast<std::size_t>(y) * w + xx;
+                const Complex zk = z[k];
+                const Complex zn
+                    = z[static_cast<std::size_t>(y == 0 ? 0 : h - y) * w + (xx == 0 ? 0 : w - xx)];
+                ASSERT_EQ(pa[k].real(), 0.5f * (zk.real() + zn.real()));
+                ASSERT_EQ(pa[k].imag(), 0.5f * (zk.imag() - zn.imag()));
+                ASSERT_EQ(pb[k].real(), 0.5f * (zk.imag() + zn.imag()));
+                ASSERT_EQ(pb[k].imag(), -0.5f * (zk.real() - zn.real()));
+            }
+    }
+}
+
 TEST(Fft, NearestPowerOfTwoOnALogScale)
 {
     EXPECT_EQ(nearestPowerOfTwo(11, 8, 64), 8); // log2 11 = 3.46, nearer 3 than 4

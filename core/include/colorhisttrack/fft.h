@@ -35,13 +35,22 @@ public:
     // B(k) = (Z(k) - conj Z(-k)) / 2i. Equal to forward() of each up to rounding.
     void forwardRealPair(const float *a, const float *b, std::vector<Complex> *outA,
         std::vector<Complex> *outB) const;
+    // The real parts of inverse(data), the same values, without changing `data`.
+    void inverseReal(const std::vector<Complex> &data, std::vector<float> *out) const;
 
 private:
     void transform(std::vector<Complex> &data, bool inverse) const;
+    // The 2-D transform of the plane that load(i, &re, &im) reads, left in the calling thread's
+    // scratch planes (fft.cpp).
+    template <typename Load> void run(const Load &load, bool inverse) const;
     int width_, height_;
     std::vector<Complex> twiddleX_, twiddleY_; // e^(-2 pi i k / N), k < N/2
     std::vector<int> reverseX_, reverseY_; // bit-reversal permutations
 };
+
+// The plain row-then-column radix-2 transform (one 1-D transform at a time, `step` apart) that
+// Fft2d must equal: the tests compare the two with ==.
+void referenceFft2d(std::vector<Complex> &data, int width, int height, bool inverse);
 
 // Plain O(N^2) discrete Fourier transform of one row: the reference the tests compare against.
 std::vector<Complex> naiveDft(const std::vector<Complex> &x, bool inverse);
