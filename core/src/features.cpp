@@ -66,76 +66,87 @@ struct PlaneLuma {
     }
 };
 
-// The luma of a rectangle of source pixels, computed once: bilinear samples read it instead of
-// converting each of their four pixels again (the same values, so the same result).
-struct CachedLuma {
-    const float *data;
-    int x0, y0, stride;
-    float operator()(int x, int y) const
-    {
-        return data[static_cast<std::size_t>(y - y0) * stride + (x - x0)];
-    }
-};
-
 // Bilinear resampling of the patch (with a one-pixel margin) into `grey`; returns sum and sum
 // of squares through the pointers.
+// Each output row blends two source rows that were first interpolated horizontally; a source
+// row's horizontal pass is computed once and kept, not once for every output row that reads it
+// (upsampled patches read each source row two or three times), with the same arithmetic as
+// interpolating each sample's four pixels (the same values). The horizontal pass reads the luma
+// of the whole source row first (each source pixel converted once) when the row is not much
+// wider than the patch, else the luma of each tap.
 template <typename Luma>
 void resample(const Luma &luma, int width, int height, double left, double top, double stepX,
     double stepY, int pw, int ph, LumaCache mode, std::vector<float> &grey, double *sum,
     double *sumSq)
 {
-    std::vector<int> x0(static_cast<std::size_t>(pw)), x1(x0.size());
-    std::vector<float> fx(x0.size());
+    // Scratch kept per thread: allocating it each time cost more than filling it.
+    struct Scratch {
+        std::vector<int> x0, x1, y0, y1;
+        std::vector<float> fx, gx, fy, rowLuma, horizontal;
+        std::vector<char> done;
+    };
+    static thread_local Scratch sc;
+    sc.x0.resize(static_cast<std::size_t>(pw));
+    sc.x1.resize(sc.x0.size());
+    sc.fx.resize(sc.x0.size());
+    sc.gx.resize(sc.x0.size());
     for (int x = 0; x < pw; ++x) {
         const double sx = std::clamp(left + (x - 1 + 0.5) * stepX - 0.5, 0.0, width - 1.0);
-        x0[x] = static_cast<int>(sx);
-        x1[x] = std::min(x0[x] + 1, width - 1);
-        fx[x] = static_cast<float>(sx - x0[x]);
+        sc.x0[x] = static_cast<int>(sx);
+        sc.x1[x] = std::min(sc.x0[x] + 1, width - 1);
+        sc.fx[x] = static_cast<float>(sx - sc.x0[x]);
+        sc.gx[x] = 1 - sc.fx[x];
     }
-    std::vector<int> y0(static_cast<std::size_t>(ph)), y1(y0.size());
-    std::vector<float> fy(y0.size());
+    sc.y0.resize(static_cast<std::size_t>(ph));
+    sc.y1.resize(sc.y0.size());
+    sc.fy.resize(sc.y0.size());
     for (int y = 0; y < ph; ++y) {
         const double sy = std::clamp(top + (y - 1 + 0.5) * stepY - 0.5, 0.0, height - 1.0);
-        y0[y] = static_cast<int>(sy);
-        y1[y] = std::min(y0[y] + 1, height - 1);
-        fy[y] = static_cast<float>(sy - y0[y]);
+        sc.y0[y] = static_cast<int>(sy);
+        sc.y1[y] = std::min(sc.y0[y] + 1, height - 1);
+        sc.fy[y] = static_cast<float>(sy - sc.y0[y]);
     }
-    // Each source pixel of the patch's rectangle is read by about four samples when the patch
-    // is not much larger than its resampled grid; then its luma is worth computing once.
-    const int rx0 = x0.front(), rx1 = x1.back(), ry0 = y0.front(), ry1 = y1.back();
-    const long long sourceArea = static_cast<long long>(rx1 - rx0 + 1) * (ry1 - ry0 + 1);
-    // Scratch kept per thread: the cache is the largest buffer of an extraction (a few hundred
-    // KiB for a large patch), and allocating it each time cost more than filling it.
-    static thread_local std::vector<float> cache;
-    CachedLuma cached{nullptr, rx0, ry0, rx1 - rx0 + 1};
-    const bool useCache
-        = mode == LumaCache::Always || (mode == LumaCache::Auto && sourceArea < 4LL * pw * ph);
-    if (useCache) {
-        cache.resize(static_cast<std::size_t>(sourceArea));
-        for (int y = ry0; y <= ry1; ++y)
+    const int rx0 = sc.x0.front(), rx1 = sc.x1.back(), ry0 = sc.y0.front(), ry1 = sc.y1.back();
+    const int rw = rx1 - rx0 + 1, rh = ry1 - ry0 + 1;
+    const bool wholeRows = mode == LumaCache::Always || (mode == LumaCache::Auto && rw <= 2 * pw);
+    sc.horizontal.resize(static_cast<std::size_t>(rh) * pw);
+    sc.done.assign(static_cast<std::size_t>(rh), 0);
+    if (wholeRows)
+        sc.rowLuma.resize(static_cast<std::size_t>(rw));
+    const int *x0 = sc.x0.data(), *x1 = sc.x1.data();
+    const float *fx = sc.fx.data(), *gx = sc.gx.data();
+    auto horizontal = [&](int sy) -> const float * {
+        float *h = sc.horizontal.data() + static_cast<std::size_t>(sy - ry0) * pw;
+        if (sc.done[static_cast<std::size_t>(sy - ry0)])
+            return h;
+        sc.done[static_cast<std::size_t>(sy - ry0)] = 1;
+        if (wholeRows) {
+            float *l = sc.rowLuma.data() - rx0;
             for (int x = rx0; x <= rx1; ++x)
-                cache[static_cast<std::size_t>(y - ry0) * cached.stride + (x - rx0)] = luma(x, y);
-        cached.data = cache.data();
-    }
-    double s = 0, s2 = 0;
-    auto rows = [&](const auto &read) {
-        for (int y = 0; y < ph; ++y) {
-            float *row = grey.data() + static_cast<std::size_t>(y) * pw;
-            const float wy = fy[y];
-            for (int x = 0; x < pw; ++x) {
-                const float t = read(x0[x], y0[y]) * (1 - fx[x]) + read(x1[x], y0[y]) * fx[x];
-                const float b = read(x0[x], y1[y]) * (1 - fx[x]) + read(x1[x], y1[y]) * fx[x];
-                const float v = t * (1 - wy) + b * wy;
-                row[x] = v;
-                s += v;
-                s2 += static_cast<double>(v) * v;
-            }
+                l[x] = luma(x, sy);
+            for (int x = 0; x < pw; ++x)
+                h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x];
+        } else {
+            for (int x = 0; x < pw; ++x)
+                h[x] = luma(x0[x], sy) * gx[x] + luma(x1[x], sy) * fx[x];
         }
+        return h;
     };
-    if (useCache)
-        rows(cached);
-    else
-        rows(luma);
+    double s = 0, s2 = 0;
+    for (int y = 0; y < ph; ++y) {
+        const float *t = horizontal(sc.y0[y]);
+        const float *b = horizontal(sc.y1[y]);
+        float *row = grey.data() + static_cast<std::size_t>(y) * pw;
+        const float wy = sc.fy[y], vy = 1 - wy;
+        for (int x = 0; x < pw; ++x)
+            row[x] = t[x] * vy + b[x] * wy;
+        // The sums in the plain order (a vector sum would round differently).
+        for (int x = 0; x < pw; ++x) {
+            const float v = row[x];
+            s += v;
+            s2 += static_cast<double>(v) * v;
+        }
+    }
     *sum = s;
     *sumSq = s2;
 }

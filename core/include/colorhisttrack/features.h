@@ -56,9 +56,9 @@ float unsignedGradientAngle(float gy, float gx);
 // the gradients (each pixel votes its gradient magnitude into the two nearest of kOrientationBins
 // bins), normalised by the gradient energy of the 3x3 neighbouring cells and clipped at 0.2, and
 // the cell's mean standardised luma scaled by 0.2 (channel kOrientationBins).
-// The source pixels' luma is computed once into a cache when the patch's source rectangle is
-// smaller than four times its resampled size (Auto); Always and Never are for the tests, which
-// check that every choice gives the same features.
+// Each source row's luma is computed once for the whole row when the row is at most twice as
+// wide as the resampled patch (Auto), else only at the pixels the samples read; Always and
+// Never force one way, for the tests, which check that every choice gives the same features.
 enum class LumaCache { Auto, Always, Never };
 void extractFeatures(const ImageView &image, const PatchGeometry &patch, FeatureMap *out,
     LumaCache cache = LumaCache::Auto);
