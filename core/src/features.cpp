@@ -219,42 +219,67 @@ void extractFeatures(
     out->channels = kFeatureChannels;
     out->data.assign(static_cast<std::size_t>(kFeatureChannels) * gw * gh, 0.0f);
     const std::size_t plane = static_cast<std::size_t>(gw) * gh;
-    // Per pixel row: first every pixel's gradient magnitude and orientation bin (a loop without
-    // branches or scattered writes), then the votes into the cells.
+    // Per pixel row: first every pixel's two votes (their cells' slots and weights) in a loop
+    // without branches or scattered writes that the compiler vectorises, then the votes added
+    // into the cells in the pixels' order (each cell's sums in the same order as one pixel at a
+    // time; a pixel without a gradient adds zeros to sums that are never negative, which leaves
+    // them as they are).
     const int inner = pw - 2;
-    std::vector<float> magnitude(static_cast<std::size_t>(inner)), binOf(magnitude.size());
-    std::vector<int> cellOf(magnitude.size());
+    struct Votes {
+        std::vector<float> w0, w1;
+        std::vector<int> o0, o1, cellOf;
+    };
+    static thread_local Votes vs;
+    vs.w0.resize(static_cast<std::size_t>(inner));
+    vs.w1.resize(vs.w0.size());
+    vs.o0.resize(vs.w0.size());
+    vs.o1.resize(vs.w0.size());
+    vs.cellOf.resize(vs.w0.size());
+    int *__restrict cellOf = vs.cellOf.data();
     for (int x = 0; x < inner; ++x)
         cellOf[x] = x / cell;
+    const int planeInt = static_cast<int>(plane);
     for (int y = 1; y < ph - 1; ++y) {
         const int cy = (y - 1) / cell;
         const float *row = grey.data() + static_cast<std::size_t>(y) * pw;
+        float *__restrict w0 = vs.w0.data();
+        float *__restrict w1 = vs.w1.data();
+        int *__restrict o0 = vs.o0.data();
+        int *__restrict o1 = vs.o1.data();
         for (int i = 0; i < inner; ++i) {
             const int x = i + 1;
             const float gx = row[x + 1] - row[x - 1];
             const float gy = row[x + pw] - row[x - pw];
-            const float m = std::sqrt(gx * gx + gy * gy);
+            const float root = std::sqrt(gx * gx + gy * gy);
             float bin = angleOf(gy, gx) / kPi * kOrientationBins - 0.5f;
             bin = bin < 0 ? bin + kOrientationBins : bin;
-            magnitude[i] = m > 0.0f ? m : 0.0f; // no vote without a gradient
-            binOf[i] = bin;
+            w0[i] = root > 0.0f ? root : 0.0f; // no vote without a gradient
+            w1[i] = bin;
         }
-        float *greyCells = out->data.data() + kOrientationBins * plane;
-        float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
         for (int i = 0; i < inner; ++i) {
-            const std::size_t cx = static_cast<std::size_t>(cellOf[i]);
-            greyCells[static_cast<std::size_t>(cy) * gw + cx] += row[i + 1];
-            const float m = magnitude[i];
-            if (m <= 0.0f)
-                continue;
-            const float bin = binOf[i];
+            const float m = w0[i], bin = w1[i];
             // bin >= 0: truncation is the floor; b0 = bins (bin rounded up to the top) wraps.
             const int whole = static_cast<int>(bin);
             const int b0 = whole == kOrientationBins ? 0 : whole;
             const int b1 = b0 + 1 == kOrientationBins ? 0 : b0 + 1;
             const float frac = bin - static_cast<float>(whole);
-            cellsRow[static_cast<std::size_t>(b0) * plane + cx] += m * (1 - frac);
-            cellsRow[static_cast<std::size_t>(b1) * plane + cx] += m * frac;
+            w0[i] = m * (1 - frac);
+            w1[i] = m * frac;
+            o0[i] = b0 * planeInt + cellOf[i];
+            o1[i] = b1 * planeInt + cellOf[i];
+        }
+        float *greyCells
+            = out->data.data() + kOrientationBins * plane + static_cast<std::size_t>(cy) * gw;
+        for (int cx = 0, i = 0; cx < gw; ++cx) {
+            float g = greyCells[cx];
+            for (int k = 0; k < cell; ++k, ++i)
+                g += row[i + 1];
+            greyCells[cx] = g;
+        }
+        float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
+        for (int i = 0; i < inner; ++i) {
+            cellsRow[o0[i]] += w0[i];
+            cellsRow[o1[i]] += w1[i];
         }
     }
     // Energy of each cell, then each cell's histogram over the energy of its 3x3 neighbourhood.
