@@ -2,6 +2,8 @@
 // Patch resampling and the gradient-orientation features of the template cue.
 #include "colorhisttrack/features.h"
 
+#include "vectorclones.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -75,9 +77,9 @@ struct PlaneLuma {
 // of the whole source row first (each source pixel converted once) when the row is not much
 // wider than the patch, else the luma of each tap.
 template <typename Luma>
-void resample(const Luma &luma, int width, int height, double left, double top, double stepX,
-    double stepY, int pw, int ph, LumaCache mode, std::vector<float> &grey, double *sum,
-    double *sumSq)
+CHT_INLINE_INTO_CLONES void resample(const Luma &luma, int width, int height, double left,
+    double top, double stepX, double stepY, int pw, int ph, LumaCache mode,
+    std::vector<float> &grey, double *sum, double *sumSq)
 {
     // Scratch kept per thread: allocating it each time cost more than filling it.
     struct Scratch {
@@ -182,7 +184,7 @@ float unsignedGradientAngle(float gy, float gx)
     return angleOf(gy, gx);
 }
 
-void extractFeatures(
+CHT_VECTOR_CLONES void extractFeatures(
     const ImageView &image, const PatchGeometry &patch, FeatureMap *out, LumaCache cache)
 {
     const int gw = patch.gridWidth, gh = patch.gridHeight, cell = patch.cell;

@@ -2,6 +2,8 @@
 // Iterative radix-2 Cooley-Tukey FFT; 2-D as rows then columns.
 #include "colorhisttrack/fft.h"
 
+#include "vectorclones.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -121,7 +123,7 @@ Planes &scratchB()
 
 // `rows` rows of `length` values each, in bit-reversed order: every stage of the radix-2
 // transform along the rows' index, for all `length` columns at once.
-void rowButterflies(
+CHT_VECTOR_CLONES void rowButterflies(
     float *re, float *im, int rows, int length, const std::vector<Complex> &twiddle, bool inverse)
 {
     const std::size_t n = static_cast<std::size_t>(length);
