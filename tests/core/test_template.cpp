@@ -3,6 +3,7 @@
 // features of a constant and an edge patch, the correlation filter's peak under a known shift.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -238,6 +239,139 @@ TEST(Features, LumaCacheGivesTheSameFeatures)
         EXPECT_EQ(a.data, b.data);
         EXPECT_EQ(a.data, c.data);
     }
+}
+
+namespace
+{
+// The plain feature extraction that extractFeatures reorders (its form before the row cache,
+// the vote passes and the AVX2 clone): each sample's four pixels read and interpolated on
+// their own, one pixel's votes at a time. The luma formulas are extractFeatures' own.
+float referenceLuma(const ImageView &image, int x, int y)
+{
+    const std::uint8_t *row = image.planes[0] + static_cast<std::size_t>(y) * image.strides[0];
+    if (const auto l = packedLayout(image.format)) {
+        const std::uint8_t *p = row + static_cast<std::size_t>(x) * l->bytesPerPixel;
+        return bt601Luma<float>(p[l->red], p[l->green], p[l->blue]);
+    }
+    const bool video = image.format != PixelFormat::GRAY8;
+    return row[x] * (video ? 255.0f / 219.0f : 1.0f) + (video ? -16.0f * 255.0f / 219.0f : 0.0f);
+}
+
+FeatureMap referenceFeatures(const ImageView &image, const PatchGeometry &patch)
+{
+    const int gw = patch.gridWidth, gh = patch.gridHeight, cell = patch.cell;
+    const int pw = gw * cell + 2, ph = gh * cell + 2;
+    const double stepX = patch.width / (gw * cell), stepY = patch.height / (gh * cell);
+    const double left = patch.centerX - patch.width / 2.0;
+    const double top = patch.centerY - patch.height / 2.0;
+    std::vector<float> grey(static_cast<std::size_t>(pw) * ph);
+    double s = 0, s2 = 0;
+    for (int y = 0; y < ph; ++y) {
+        const double sy = std::clamp(top + (y - 1 + 0.5) * stepY - 0.5, 0.0, image.height - 1.0);
+        const int y0 = static_cast<int>(sy), y1 = std::min(y0 + 1, image.height - 1);
+        const float fy = static_cast<float>(sy - y0);
+        for (int x = 0; x < pw; ++x) {
+            const double sx
+                = std::clamp(left + (x - 1 + 0.5) * stepX - 0.5, 0.0, image.width - 1.0);
+            const int x0 = static_cast<int>(sx), x1 = std::min(x0 + 1, image.width - 1);
+            const float fx = static_cast<float>(sx - x0);
+            const float t
+                = referenceLuma(image, x0, y0) * (1 - fx) + referenceLuma(image, x1, y0) * fx;
+            const float b
+                = referenceLuma(image, x0, y1) * (1 - fx) + referenceLuma(image, x1, y1) * fx;
+            const float v = t * (1 - fy) + b * fy;
+            grey[static_cast<std::size_t>(y) * pw + x] = v;
+            s += v;
+            s2 += static_cast<double>(v) * v;
+        }
+    }
+    const double n = static_cast<double>(pw) * ph, mean = s / n;
+    const float scale
+        = static_cast<float>(1.0 / (std::sqrt(std::max(s2 / n - mean * mean, 0.0)) + 1.0));
+    for (float &v : grey)
+        v = (v - static_cast<float>(mean)) * scale;
+    FeatureMap out;
+    out.width = gw;
+    out.height = gh;
+    out.channels = kFeatureChannels;
+    const std::size_t plane = static_cast<std::size_t>(gw) * gh;
+    out.data.assign(kFeatureChannels * plane, 0.0f);
+    const float pi = 3.14159265358979f;
+    for (int y = 1; y < ph - 1; ++y)
+        for (int x = 1; x < pw - 1; ++x) {
+            const float *row = grey.data() + static_cast<std::size_t>(y) * pw;
+            const std::size_t c = static_cast<std::size_t>((y - 1) / cell) * gw
+                + static_cast<std::size_t>((x - 1) / cell);
+            out.data[kOrientationBins * plane + c] += row[x];
+            const float gx = row[x + 1] - row[x - 1], gy = row[x + pw] - row[x - pw];
+            const float m = std::sqrt(gx * gx + gy * gy);
+            if (!(m > 0.0f))
+                continue;
+            float bin = unsignedGradientAngle(gy, gx) / pi * kOrientationBins - 0.5f;
+            bin = bin < 0 ? bin + kOrientationBins : bin;
+            const int whole = static_cast<int>(bin);
+            const int b0 = whole == kOrientationBins ? 0 : whole;
+            const int b1 = b0 + 1 == kOrientationBins ? 0 : b0 + 1;
+            const float frac = bin - static_cast<float>(whole);
+            out.data[static_cast<std::size_t>(b0) * plane + c] += m * (1 - frac);
+            out.data[static_cast<std::size_t>(b1) * plane + c] += m * frac;
+        }
+    std::vector<float> energy(plane, 0.0f);
+    for (std::size_t i = 0; i < plane; ++i)
+        for (int b = 0; b < kOrientationBins; ++b)
+            energy[i] += out.data[b * plane + i] * out.data[b * plane + i];
+    std::vector<float> norm(plane);
+    for (int y = 0; y < gh; ++y)
+        for (int x = 0; x < gw; ++x) {
+            float e = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (x + dx >= 0 && x + dx < gw && y + dy >= 0 && y + dy < gh)
+                        e += energy[static_cast<std::size_t>(y + dy) * gw + x + dx];
+            norm[static_cast<std::size_t>(y) * gw + x] = 0.5f / std::sqrt(e / 9.0f + 1e-4f);
+        }
+    for (int b = 0; b < kOrientationBins; ++b)
+        for (std::size_t i = 0; i < plane; ++i)
+            out.data[b * plane + i] = std::min(out.data[b * plane + i] * norm[i], 0.2f);
+    for (std::size_t i = 0; i < plane; ++i)
+        out.data[kOrientationBins * plane + i] *= 0.2f / static_cast<float>(cell * cell);
+    return out;
+}
+} // namespace
+
+TEST(Features, EqualThePlainExtractionExactly)
+{
+    // Upsampled, downsampled, clamped at a corner and at the far edge, non-square cells and
+    // grids, in a packed, a planar and a grey format: every value as the plain code makes it.
+    std::mt19937 rng(21);
+    const int w = 181, h = 123;
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3),
+        y(static_cast<std::size_t>(w) * h), uv(static_cast<std::size_t>(w) * h);
+    for (auto &v : rgb)
+        v = static_cast<std::uint8_t>(rng() % 256);
+    for (auto &v : y)
+        v = static_cast<std::uint8_t>(16 + rng() % 220);
+    for (auto &v : uv)
+        v = 128;
+    const ImageView views[] = {ImageView::packed(PixelFormat::RGB, rgb.data(), w * 3, w, h),
+        ImageView::packed(PixelFormat::BGRx, rgb.data(), (w / 4) * 12, (w / 4) * 3, h),
+        ImageView::nv12(y.data(), w, uv.data(), w + (w & 1), w, h),
+        ImageView::packed(PixelFormat::GRAY8, y.data(), w, w, h)};
+    const PatchGeometry patches[] = {PatchGeometry{60.3, 50.7, 40, 55, 32, 32, 4},
+        PatchGeometry{90, 61, 170, 118, 16, 8, 4}, PatchGeometry{3, 2, 30, 24, 8, 8, 2},
+        PatchGeometry{175.5, 120.25, 64, 40, 16, 16, 3}, PatchGeometry{50, 40, 9, 7, 64, 32, 4}};
+    for (const ImageView &view : views)
+        for (const PatchGeometry &g : patches)
+            for (LumaCache mode : {LumaCache::Auto, LumaCache::Always, LumaCache::Never}) {
+                FeatureMap fast;
+                extractFeatures(view, g, &fast, mode);
+                const FeatureMap ref = referenceFeatures(view, g);
+                ASSERT_EQ(fast.data.size(), ref.data.size());
+                for (std::size_t i = 0; i < ref.data.size(); ++i)
+                    ASSERT_EQ(fast.data[i], ref.data[i])
+                        << pixelFormatName(view.format) << " patch " << g.width << "x" << g.height
+                        << " grid " << g.gridWidth << "x" << g.gridHeight << " at " << i;
+            }
 }
 
 TEST(Features, ConstantPatchHasNoGradientAndZeroMean)
