@@ -268,9 +268,12 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     const double patchCx = searchBox.x + searchBox.width / 2.0;
     const double patchCy = searchBox.y + searchBox.height / 2.0;
     if (templateOn) {
-        FeatureMap features;
-        extractFeatures(image, patchAt(patchCx, patchCy, scale_), &features);
-        filter_.respond(features, &response);
+        // Kept: the scale estimate and the learning read the same patch when the box stays.
+        cachedGeometry_ = patchAt(patchCx, patchCy, scale_);
+        extractFeatures(image, cachedGeometry_, &cachedFeatures_);
+        filter_.transform(cachedFeatures_, &cachedSpectra_);
+        haveCachedFeatures_ = true;
+        filter_.respond(cachedSpectra_, &response);
     }
     const double cellX = gridW_ / (patchW_ * scale_);
     const double cellY = gridH_ / (patchH_ * scale_);
@@ -494,12 +497,16 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 for (double s : steps) {
                     FeatureMap features;
                     const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_ * s);
-                    extractFeatures(image, geometry, &features);
                     CorrelationFilter::Spectra spectra;
-                    filter_.transform(features, &spectra);
+                    const bool searched
+                        = s == 1.0 && haveCachedFeatures_ && geometry == cachedGeometry_;
+                    if (!searched) {
+                        extractFeatures(image, geometry, &features);
+                        filter_.transform(features, &spectra);
+                    }
                     std::vector<float> response;
-                    filter_.respond(spectra, &response);
-                    if (s == 1.0) {
+                    filter_.respond(searched ? cachedSpectra_ : spectra, &response);
+                    if (s == 1.0 && !searched) {
                         // Learning at this size and place reads the same patch.
                         cachedGeometry_ = geometry;
                         cachedFeatures_ = std::move(features);
