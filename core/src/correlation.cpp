@@ -2,6 +2,8 @@
 // The template cue's correlation filter, trained and applied in the Fourier domain.
 #include "colorhisttrack/correlation.h"
 
+#include "vectorclones.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +15,7 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 } // namespace
 
-void CorrelationFilter::transform(const FeatureMap &features, Spectra *out) const
+CHT_VECTOR_CLONES void CorrelationFilter::transform(const FeatureMap &features, Spectra *out) const
 {
     const std::size_t plane = static_cast<std::size_t>(features.width) * features.height;
     out->resize(static_cast<std::size_t>(features.channels));
@@ -73,7 +75,7 @@ void CorrelationFilter::update(const FeatureMap &features, double rate)
     update(spectra, rate);
 }
 
-void CorrelationFilter::update(const Spectra &spectra, double rate)
+CHT_VECTOR_CLONES void CorrelationFilter::update(const Spectra &spectra, double rate)
 {
     const std::size_t plane = label_.size();
     const float r = static_cast<float>(rate);
@@ -108,7 +110,8 @@ void CorrelationFilter::respond(const FeatureMap &features, std::vector<float> *
     respond(spectra, response);
 }
 
-void CorrelationFilter::respond(const Spectra &spectra, std::vector<float> *response) const
+CHT_VECTOR_CLONES void CorrelationFilter::respond(
+    const Spectra &spectra, std::vector<float> *response) const
 {
     const std::size_t plane = label_.size();
     // Scratch per thread (the tracker calls this several times a frame).
