@@ -272,11 +272,23 @@ CHT_VECTOR_CLONES void extractFeatures(
         }
         float *greyCells
             = out->data.data() + kOrientationBins * plane + static_cast<std::size_t>(cy) * gw;
-        for (int cx = 0, i = 0; cx < gw; ++cx) {
-            float g = greyCells[cx];
-            for (int k = 0; k < cell; ++k, ++i)
-                g += row[i + 1];
-            greyCells[cx] = g;
+        if (cell == 4) { // the default, written out (the same additions in the same order)
+            for (int cx = 0; cx < gw; ++cx) {
+                const float *p = row + 1 + 4 * cx;
+                float g = greyCells[cx];
+                g += p[0];
+                g += p[1];
+                g += p[2];
+                g += p[3];
+                greyCells[cx] = g;
+            }
+        } else {
+            for (int cx = 0, i = 0; cx < gw; ++cx) {
+                float g = greyCells[cx];
+                for (int k = 0; k < cell; ++k, ++i)
+                    g += row[i + 1];
+                greyCells[cx] = g;
+            }
         }
         float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
         for (int i = 0; i < inner; ++i) {
