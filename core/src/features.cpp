@@ -2,6 +2,8 @@
 // Patch resampling and the gradient-orientation features of the template cue.
 #include "colorhisttrack/features.h"
 
+#include "vectorclones.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -66,76 +68,87 @@ struct PlaneLuma {
     }
 };
 
-// The luma of a rectangle of source pixels, computed once: bilinear samples read it instead of
-// converting each of their four pixels again (the same values, so the same result).
-struct CachedLuma {
-    const float *data;
-    int x0, y0, stride;
-    float operator()(int x, int y) const
-    {
-        return data[static_cast<std::size_t>(y - y0) * stride + (x - x0)];
-    }
-};
-
 // Bilinear resampling of the patch (with a one-pixel margin) into `grey`; returns sum and sum
 // of squares through the pointers.
+// Each output row blends two source rows that were first interpolated horizontally; a source
+// row's horizontal pass is computed once and kept, not once for every output row that reads it
+// (upsampled patches read each source row two or three times), with the same arithmetic as
+// interpolating each sample's four pixels (the same values). The horizontal pass reads the luma
+// of the whole source row first (each source pixel converted once) when the row is not much
+// wider than the patch, else the luma of each tap.
 template <typename Luma>
-void resample(const Luma &luma, int width, int height, double left, double top, double stepX,
-    double stepY, int pw, int ph, LumaCache mode, std::vector<float> &grey, double *sum,
-    double *sumSq)
+CHT_INLINE_INTO_CLONES void resample(const Luma &luma, int width, int height, double left,
+    double top, double stepX, double stepY, int pw, int ph, LumaCache mode,
+    std::vector<float> &grey, double *sum, double *sumSq)
 {
-    std::vector<int> x0(static_cast<std::size_t>(pw)), x1(x0.size());
-    std::vector<float> fx(x0.size());
+    // Scratch kept per thread: allocating it each time cost more than filling it.
+    struct Scratch {
+        std::vector<int> x0, x1, y0, y1;
+        std::vector<float> fx, gx, fy, rowLuma, horizontal;
+        std::vector<char> done;
+    };
+    static thread_local Scratch sc;
+    sc.x0.resize(static_cast<std::size_t>(pw));
+    sc.x1.resize(sc.x0.size());
+    sc.fx.resize(sc.x0.size());
+    sc.gx.resize(sc.x0.size());
     for (int x = 0; x < pw; ++x) {
         const double sx = std::clamp(left + (x - 1 + 0.5) * stepX - 0.5, 0.0, width - 1.0);
-        x0[x] = static_cast<int>(sx);
-        x1[x] = std::min(x0[x] + 1, width - 1);
-        fx[x] = static_cast<float>(sx - x0[x]);
+        sc.x0[x] = static_cast<int>(sx);
+        sc.x1[x] = std::min(sc.x0[x] + 1, width - 1);
+        sc.fx[x] = static_cast<float>(sx - sc.x0[x]);
+        sc.gx[x] = 1 - sc.fx[x];
     }
-    std::vector<int> y0(static_cast<std::size_t>(ph)), y1(y0.size());
-    std::vector<float> fy(y0.size());
+    sc.y0.resize(static_cast<std::size_t>(ph));
+    sc.y1.resize(sc.y0.size());
+    sc.fy.resize(sc.y0.size());
     for (int y = 0; y < ph; ++y) {
         const double sy = std::clamp(top + (y - 1 + 0.5) * stepY - 0.5, 0.0, height - 1.0);
-        y0[y] = static_cast<int>(sy);
-        y1[y] = std::min(y0[y] + 1, height - 1);
-        fy[y] = static_cast<float>(sy - y0[y]);
+        sc.y0[y] = static_cast<int>(sy);
+        sc.y1[y] = std::min(sc.y0[y] + 1, height - 1);
+        sc.fy[y] = static_cast<float>(sy - sc.y0[y]);
     }
-    // Each source pixel of the patch's rectangle is read by about four samples when the patch
-    // is not much larger than its resampled grid; then its luma is worth computing once.
-    const int rx0 = x0.front(), rx1 = x1.back(), ry0 = y0.front(), ry1 = y1.back();
-    const long long sourceArea = static_cast<long long>(rx1 - rx0 + 1) * (ry1 - ry0 + 1);
-    // Scratch kept per thread: the cache is the largest buffer of an extraction (a few hundred
-    // KiB for a large patch), and allocating it each time cost more than filling it.
-    static thread_local std::vector<float> cache;
-    CachedLuma cached{nullptr, rx0, ry0, rx1 - rx0 + 1};
-    const bool useCache
-        = mode == LumaCache::Always || (mode == LumaCache::Auto && sourceArea < 4LL * pw * ph);
-    if (useCache) {
-        cache.resize(static_cast<std::size_t>(sourceArea));
-        for (int y = ry0; y <= ry1; ++y)
+    const int rx0 = sc.x0.front(), rx1 = sc.x1.back(), ry0 = sc.y0.front(), ry1 = sc.y1.back();
+    const int rw = rx1 - rx0 + 1, rh = ry1 - ry0 + 1;
+    const bool wholeRows = mode == LumaCache::Always || (mode == LumaCache::Auto && rw <= 2 * pw);
+    sc.horizontal.resize(static_cast<std::size_t>(rh) * pw);
+    sc.done.assign(static_cast<std::size_t>(rh), 0);
+    if (wholeRows)
+        sc.rowLuma.resize(static_cast<std::size_t>(rw));
+    const int *x0 = sc.x0.data(), *x1 = sc.x1.data();
+    const float *fx = sc.fx.data(), *gx = sc.gx.data();
+    auto horizontal = [&](int sy) -> const float * {
+        float *h = sc.horizontal.data() + static_cast<std::size_t>(sy - ry0) * pw;
+        if (sc.done[static_cast<std::size_t>(sy - ry0)])
+            return h;
+        sc.done[static_cast<std::size_t>(sy - ry0)] = 1;
+        if (wholeRows) {
+            float *l = sc.rowLuma.data() - rx0;
             for (int x = rx0; x <= rx1; ++x)
-                cache[static_cast<std::size_t>(y - ry0) * cached.stride + (x - rx0)] = luma(x, y);
-        cached.data = cache.data();
-    }
-    double s = 0, s2 = 0;
-    auto rows = [&](const auto &read) {
-        for (int y = 0; y < ph; ++y) {
-            float *row = grey.data() + static_cast<std::size_t>(y) * pw;
-            const float wy = fy[y];
-            for (int x = 0; x < pw; ++x) {
-                const float t = read(x0[x], y0[y]) * (1 - fx[x]) + read(x1[x], y0[y]) * fx[x];
-                const float b = read(x0[x], y1[y]) * (1 - fx[x]) + read(x1[x], y1[y]) * fx[x];
-                const float v = t * (1 - wy) + b * wy;
-                row[x] = v;
-                s += v;
-                s2 += static_cast<double>(v) * v;
-            }
+                l[x] = luma(x, sy);
+            for (int x = 0; x < pw; ++x)
+                h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x];
+        } else {
+            for (int x = 0; x < pw; ++x)
+                h[x] = luma(x0[x], sy) * gx[x] + luma(x1[x], sy) * fx[x];
         }
+        return h;
     };
-    if (useCache)
-        rows(cached);
-    else
-        rows(luma);
+    double s = 0, s2 = 0;
+    for (int y = 0; y < ph; ++y) {
+        const float *t = horizontal(sc.y0[y]);
+        const float *b = horizontal(sc.y1[y]);
+        float *row = grey.data() + static_cast<std::size_t>(y) * pw;
+        const float wy = sc.fy[y], vy = 1 - wy;
+        for (int x = 0; x < pw; ++x)
+            row[x] = t[x] * vy + b[x] * wy;
+        // The sums in the plain order (a vector sum would round differently).
+        for (int x = 0; x < pw; ++x) {
+            const float v = row[x];
+            s += v;
+            s2 += static_cast<double>(v) * v;
+        }
+    }
     *sum = s;
     *sumSq = s2;
 }
@@ -171,7 +184,7 @@ float unsignedGradientAngle(float gy, float gx)
     return angleOf(gy, gx);
 }
 
-void extractFeatures(
+CHT_VECTOR_CLONES void extractFeatures(
     const ImageView &image, const PatchGeometry &patch, FeatureMap *out, LumaCache cache)
 {
     const int gw = patch.gridWidth, gh = patch.gridHeight, cell = patch.cell;
@@ -208,42 +221,79 @@ void extractFeatures(
     out->channels = kFeatureChannels;
     out->data.assign(static_cast<std::size_t>(kFeatureChannels) * gw * gh, 0.0f);
     const std::size_t plane = static_cast<std::size_t>(gw) * gh;
-    // Per pixel row: first every pixel's gradient magnitude and orientation bin (a loop without
-    // branches or scattered writes), then the votes into the cells.
+    // Per pixel row: first every pixel's two votes (their cells' slots and weights) in a loop
+    // without branches or scattered writes that the compiler vectorises, then the votes added
+    // into the cells in the pixels' order (each cell's sums in the same order as one pixel at a
+    // time; a pixel without a gradient adds zeros to sums that are never negative, which leaves
+    // them as they are).
     const int inner = pw - 2;
-    std::vector<float> magnitude(static_cast<std::size_t>(inner)), binOf(magnitude.size());
-    std::vector<int> cellOf(magnitude.size());
+    struct Votes {
+        std::vector<float> w0, w1;
+        std::vector<int> o0, o1, cellOf;
+    };
+    static thread_local Votes vs;
+    vs.w0.resize(static_cast<std::size_t>(inner));
+    vs.w1.resize(vs.w0.size());
+    vs.o0.resize(vs.w0.size());
+    vs.o1.resize(vs.w0.size());
+    vs.cellOf.resize(vs.w0.size());
+    int *__restrict cellOf = vs.cellOf.data();
     for (int x = 0; x < inner; ++x)
         cellOf[x] = x / cell;
+    const int planeInt = static_cast<int>(plane);
     for (int y = 1; y < ph - 1; ++y) {
         const int cy = (y - 1) / cell;
         const float *row = grey.data() + static_cast<std::size_t>(y) * pw;
+        float *__restrict w0 = vs.w0.data();
+        float *__restrict w1 = vs.w1.data();
+        int *__restrict o0 = vs.o0.data();
+        int *__restrict o1 = vs.o1.data();
         for (int i = 0; i < inner; ++i) {
             const int x = i + 1;
             const float gx = row[x + 1] - row[x - 1];
             const float gy = row[x + pw] - row[x - pw];
-            const float m = std::sqrt(gx * gx + gy * gy);
+            const float root = std::sqrt(gx * gx + gy * gy);
             float bin = angleOf(gy, gx) / kPi * kOrientationBins - 0.5f;
             bin = bin < 0 ? bin + kOrientationBins : bin;
-            magnitude[i] = m > 0.0f ? m : 0.0f; // no vote without a gradient
-            binOf[i] = bin;
+            w0[i] = root > 0.0f ? root : 0.0f; // no vote without a gradient
+            w1[i] = bin;
         }
-        float *greyCells = out->data.data() + kOrientationBins * plane;
-        float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
         for (int i = 0; i < inner; ++i) {
-            const std::size_t cx = static_cast<std::size_t>(cellOf[i]);
-            greyCells[static_cast<std::size_t>(cy) * gw + cx] += row[i + 1];
-            const float m = magnitude[i];
-            if (m <= 0.0f)
-                continue;
-            const float bin = binOf[i];
+            const float m = w0[i], bin = w1[i];
             // bin >= 0: truncation is the floor; b0 = bins (bin rounded up to the top) wraps.
             const int whole = static_cast<int>(bin);
             const int b0 = whole == kOrientationBins ? 0 : whole;
             const int b1 = b0 + 1 == kOrientationBins ? 0 : b0 + 1;
             const float frac = bin - static_cast<float>(whole);
-            cellsRow[static_cast<std::size_t>(b0) * plane + cx] += m * (1 - frac);
-            cellsRow[static_cast<std::size_t>(b1) * plane + cx] += m * frac;
+            w0[i] = m * (1 - frac);
+            w1[i] = m * frac;
+            o0[i] = b0 * planeInt + cellOf[i];
+            o1[i] = b1 * planeInt + cellOf[i];
+        }
+        float *greyCells
+            = out->data.data() + kOrientationBins * plane + static_cast<std::size_t>(cy) * gw;
+        if (cell == 4) { // the default, written out (the same additions in the same order)
+            for (int cx = 0; cx < gw; ++cx) {
+                const float *p = row + 1 + 4 * cx;
+                float g = greyCells[cx];
+                g += p[0];
+                g += p[1];
+                g += p[2];
+                g += p[3];
+                greyCells[cx] = g;
+            }
+        } else {
+            for (int cx = 0, i = 0; cx < gw; ++cx) {
+                float g = greyCells[cx];
+                for (int k = 0; k < cell; ++k, ++i)
+                    g += row[i + 1];
+                greyCells[cx] = g;
+            }
+        }
+        float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
+        for (int i = 0; i < inner; ++i) {
+            cellsRow[o0[i]] += w0[i];
+            cellsRow[o1[i]] += w1[i];
         }
     }
     // Energy of each cell, then each cell's histogram over the energy of its 3x3 neighbourhood.
