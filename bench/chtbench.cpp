@@ -417,6 +417,7 @@ struct RunResult {
     int hidden = 0; // frames where the target is invisible (NaN ground truth)
     int boxesWhileHidden = 0; // of those, frames where the tracker still showed a box
     chtbench::LongTermScores longTerm;
+    std::vector<RectF> boxes; // as shown, from the start frame (for --dump-boxes)
     bool ran = false;
     std::string error;
 };
@@ -443,6 +444,7 @@ RunResult scoreRun(const Sequence &seq, const std::vector<RectF> &boxes, std::ve
         ms.erase(ms.begin());
     r.ms = chtbench::spread(ms);
     r.rawMs = std::move(ms);
+    r.boxes = boxes;
     return r;
 }
 
@@ -484,7 +486,26 @@ struct Options {
     std::string pluginDir = CHTBENCH_PLUGIN_DIR;
     int opencvThreads = -1; // --opencv-threads; -1: OpenCV's default
     fs::path dump; // --dump-frames: decoded frames as PNG, to look at what trackers get
+    fs::path dumpBoxes; // --dump-boxes: every frame's box of every run, as text
 };
+
+// Writes one run's boxes, a line per frame from the start frame: x y w h (%.17g), or "-" for a
+// frame without a box; two runs gave the same boxes exactly when their files are equal.
+void dumpBoxes(const fs::path &dir, const std::string &set, const Sequence &seq,
+    const std::string &path, const std::string &tracker, const std::vector<RectF> &boxes)
+{
+    std::error_code ec;
+    fs::create_directories(dir / set, ec);
+    std::ofstream out(dir / set / (seq.name + "." + path + "." + tracker + ".txt"));
+    char line[160];
+    for (const RectF &b : boxes) {
+        if (b.valid)
+            std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", b.x, b.y, b.w, b.h);
+        else
+            std::snprintf(line, sizeof line, "-\n");
+        out << line;
+    }
+}
 
 // Writes frames 0, 1 and every 25th of a decoded path as PNG (converted to RGB by GStreamer's
 // own videoconvert when needed).
@@ -586,6 +607,9 @@ bool accuracySet(
                         continue;
                     progress("[" + setName + "] " + seq.name + " imread " + t.name);
                     here[path][t.name] = runImread(t, seq, mats);
+                    if (!opt.dumpBoxes.empty())
+                        dumpBoxes(
+                            opt.dumpBoxes, setName, seq, path, t.name, here[path][t.name].boxes);
                 }
             } else {
                 progress("[" + setName + "] " + seq.name + " " + path + ": decoding");
@@ -616,6 +640,9 @@ bool accuracySet(
                         return false;
                     }
                     here[path][t.name] = scoreRun(seq, run->boxes, run->ms);
+                    if (!opt.dumpBoxes.empty())
+                        dumpBoxes(
+                            opt.dumpBoxes, setName, seq, path, t.name, here[path][t.name].boxes);
                 }
             }
             for (auto &[tname, r] : here[path]) {
@@ -1209,6 +1236,7 @@ void usage()
         "  --variant N:P   one more colorhisttrack named N with properties P (repeatable)\n"
         "  --frames N      at most N frames of each sequence\n"
         "  --out DIR       results.json, report.txt and the plots (default out/bench)\n"
+        "  --dump-boxes D  every run's boxes, one line per frame, in D/SET/SEQ.PATH.TRACKER.txt\n"
         "  --opencv-threads N  cv::setNumThreads(N) for every OpenCV tracker, cvtracker's too\n"
         "                  (default: OpenCV's own, as in a user's pipeline)\n"
         "  --no-plots      do not run bench/plots.py at the end\n");
@@ -1286,6 +1314,8 @@ int main(int argc, char **argv)
             opt.opencvThreads = number(value());
         else if (a == "--dump-frames")
             opt.dump = value();
+        else if (a == "--dump-boxes")
+            opt.dumpBoxes = value();
         else if (a == "--plugin-dir")
             opt.pluginDir = value();
         else if (a == "--paths")
