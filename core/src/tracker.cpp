@@ -97,17 +97,13 @@ Status Tracker::init(const ImageView &image, const Box &box)
     gridW_ = nearestPowerOfTwo(patchW_ * resample / tp.cell, 8, 64);
     gridH_ = nearestPowerOfTwo(patchH_ * resample / tp.cell, 8, 64);
     filter_ = CorrelationFilter();
-    if (tp.enabled) {
-        FeatureMap features;
-        extractFeatures(image, patchAt(centerX_, centerY_, 1.0), &features);
-        filter_.init(features, sizeW_ / patchW_ * gridW_, sizeH_ / patchH_ * gridH_, tp.filter);
-    }
     // The yardstick of the confidence starts at the score of the first box itself (colour
     // confidence 1, the filter's answer to the patch it learned) and follows the tracked frames.
     double selfResponse = 0.0;
     if (tp.enabled) {
         FeatureMap features;
         extractFeatures(image, patchAt(centerX_, centerY_, 1.0), &features);
+        filter_.init(features, sizeW_ / patchW_ * gridW_, sizeH_ / patchH_ * gridH_, tp.filter);
         std::vector<float> response;
         filter_.respond(features, &response);
         selfResponse = response[0];
