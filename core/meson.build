@@ -12,6 +12,7 @@ core_sources = files(
   'src/multitracker.cpp',
   'src/params.cpp',
   'src/particle.cpp',
+  'src/scale.cpp',
   'src/threadpool.cpp',
   'src/tiles.cpp',
   'src/image.cpp',

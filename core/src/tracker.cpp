@@ -9,6 +9,7 @@
 #include "colorhisttrack/adapt.h"
 #include "colorhisttrack/features.h"
 #include "colorhisttrack/particle.h"
+#include "colorhisttrack/scale.h"
 #include "colorhisttrack/search.h"
 
 namespace cht
@@ -79,7 +80,7 @@ Status Tracker::init(const ImageView &image, const Box &box)
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
     outOfView_ = false;
-    framesSinceScale_ = 0;
+    scaleEstimator_.reset();
     scale_ = 1.0;
     particles_.reset(); // created at the first particle step
     targetShare_.clear();
@@ -330,7 +331,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
 
     const Box bounds = image.bounds();
     const int m = params_.searchRadius;
-    haveCachedFeatures_ = false;
+    stayPatch_.valid = false;
     frameStartGoodX_ = lastGoodX_;
     frameStartGoodY_ = lastGoodY_;
     frameStartLostFrames_ = state_ == TargetState::Lost ? lostFrames_ : 0;
@@ -478,54 +479,9 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
             }
         } else {
             lowFrames_ = 0;
-            const bool scaleNow
-                = params_.scale.interval <= 1 || framesSinceScale_ + 1 >= params_.scale.interval;
-            ++framesSinceScale_;
-            if (templateOn && params_.scale.enabled && scaleNow) {
-                framesSinceScale_ = 0;
-                // Scale: the template's peak at one step smaller and larger than now.
-                const double steps[3] = {1.0 / params_.scale.step, 1.0, params_.scale.step};
-                double bestPeak = -1e300, stayPeak = 0.0;
-                double chosen = 1.0;
-                for (double s : steps) {
-                    FeatureMap features;
-                    const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_ * s);
-                    extractFeatures(image, geometry, &features);
-                    CorrelationFilter::Spectra spectra;
-                    filter_.transform(features, &spectra);
-                    std::vector<float> response;
-                    filter_.respond(spectra, &response);
-                    if (s == 1.0) {
-                        // Learning at this size and place reads the same patch.
-                        cachedGeometry_ = geometry;
-                        cachedFeatures_ = std::move(features);
-                        cachedSpectra_ = std::move(spectra);
-                        haveCachedFeatures_ = true;
-                    }
-                    double peak = *std::max_element(response.begin(), response.end());
-                    if (s != 1.0)
-                        peak *= params_.scale.penalty;
-                    else
-                        stayPeak = peak;
-                    if (peak > bestPeak) {
-                        bestPeak = peak;
-                        chosen = s;
-                    }
-                }
-                const double minSide = std::min(sizeW_, sizeH_) * chosen;
-                const double maxW = sizeW_ * chosen, maxH = sizeH_ * chosen;
-                if (chosen != 1.0 && minSide >= params_.scale.minSize && maxW <= width_
-                    && maxH <= height_
-                    && (params_.scale.colorCheck <= 0.0
-                        || bestPeak * params_.scale.penalty > stayPeak // clear enough alone
-                        || colorAgreesWithScale(image, chosen))) {
-                    // A size that changes is estimated again next frame.
-                    framesSinceScale_ = params_.scale.interval;
-                    scale_ *= chosen;
-                    sizeW_ *= chosen;
-                    sizeH_ *= chosen;
-                }
-            }
+            const bool scaleDue = scaleEstimator_.countFrame(params_.scale);
+            if (templateOn && params_.scale.enabled && scaleDue)
+                stepScale(image);
             setBoxFromState(bounds);
             learnNow = out.confidence >= params_.learnThreshold;
             if (learnNow && params_.adapt.enabled) {
@@ -578,6 +534,21 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     return Status::ok();
 }
 
+void Tracker::stepScale(const ImageView &image)
+{
+    const ScaleParams &sp = params_.scale;
+    const ScaleEstimate e = scaleEstimator_.estimate(
+        image, filter_, patchAt(centerX_, centerY_, 1.0), scale_, sp, &stayPatch_);
+    if (e.factor == 1.0 || !ScaleEstimator::fits(sp, sizeW_, sizeH_, e.factor, width_, height_))
+        return;
+    if (sp.colorCheck > 0.0 && !e.clear() && !colorAgreesWithScale(image, e.factor))
+        return;
+    scaleEstimator_.changed(sp);
+    scale_ *= e.factor;
+    sizeW_ *= e.factor;
+    sizeH_ *= e.factor;
+}
+
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)
 {
     const int b = params_.effectiveBorder();
@@ -618,14 +589,14 @@ void Tracker::learn(const ImageView &image, double colorRate, double templateRat
 
     if (templateRate > 0.0 && params_.templateCue.enabled && filter_.initialized()) {
         const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_);
-        if (haveCachedFeatures_ && geometry == cachedGeometry_) {
-            filter_.update(cachedSpectra_, templateRate);
+        if (stayPatch_.valid && geometry == stayPatch_.geometry) {
+            filter_.update(stayPatch_.spectra, templateRate);
         } else {
-            extractFeatures(image, geometry, &cachedFeatures_);
-            filter_.update(cachedFeatures_, templateRate);
+            extractFeatures(image, geometry, &stayPatch_.features);
+            filter_.update(stayPatch_.features, templateRate);
         }
     }
-    haveCachedFeatures_ = false;
+    stayPatch_.valid = false;
 }
 
 } // namespace cht

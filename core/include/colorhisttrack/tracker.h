@@ -11,6 +11,7 @@
 #include "colorhisttrack/image.h"
 #include "colorhisttrack/params.h"
 #include "colorhisttrack/quantize.h"
+#include "colorhisttrack/scale.h"
 #include "colorhisttrack/search.h"
 #include "colorhisttrack/types.h"
 #include "colorhisttrack/weights.h"
@@ -117,6 +118,9 @@ public:
 
 private:
     void learn(const ImageView &image, double colorRate, double templateRate);
+    // The scale estimate at the new place, and the change when the size limits and the colours
+    // allow it.
+    void stepScale(const ImageView &image);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
     void setBoxFromState(const Box &bounds);
     // The best window of a coarse colour search of `radius` around the box, every step-th pixel.
@@ -174,15 +178,12 @@ private:
     int gridW_ = 0, gridH_ = 0;
     double patchW_ = 0, patchH_ = 0; // patch size at scale 1 (the init box's)
     double scale_ = 1.0; // current size over the init size, for the patch
-    int framesSinceScale_ = 0; // tracked frames since the last scale estimate (scale.interval)
+    ScaleEstimator scaleEstimator_;
     // Running typical template response and colour confidence of the tracked frames.
     double typicalTemplate_ = 0.0, typicalColor_ = 1.0;
     int typicalCount_ = 0; // frames averaged into them so far
     // This frame's features at the new place and size, when the scale step computed them.
-    PatchGeometry cachedGeometry_;
-    FeatureMap cachedFeatures_;
-    CorrelationFilter::Spectra cachedSpectra_; // of cachedFeatures_
-    bool haveCachedFeatures_ = false;
+    PatchFeatures stayPatch_;
 
     // Smoothed velocity (pixels per frame) and frames observed, for method = Auto.
     double velocityX_ = 0.0, velocityY_ = 0.0;
