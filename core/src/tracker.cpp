@@ -329,40 +329,78 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 + ", the tracker was started on " + pixelFormatName(format_) + " "
                 + std::to_string(width_) + "x" + std::to_string(height_)};
 
-    const Box bounds = image.bounds();
-    const int m = params_.searchRadius;
     stayPatch_.valid = false;
     frameStartGoodX_ = lastGoodX_;
     frameStartGoodY_ = lastGoodY_;
     frameStartLostFrames_ = state_ == TargetState::Lost ? lostFrames_ : 0;
     const bool templateOn = params_.templateCue.enabled && filter_.initialized();
     TrackResult out;
-    out.radius = m;
 
-    // Where this frame searches: around the box with radius m; while lost, alternately around
-    // the last seen place (where an occluded target reappears) and over an area that doubles
-    // each frame up to the whole frame, searched coarsely at the same cost and refined at full
-    // resolution around the best coarse window. No frame costs more than a few searches of
-    // radius m.
-    Box searchBox = box_;
-    int radius = m;
-    if (state_ == TargetState::Lost) {
-        const int whole = std::max(width_, height_);
-        int wide = std::max(m, 1);
-        for (int i = 0; i < lostFrames_ && wide < whole; ++i)
-            wide *= 2;
-        wide = std::min(wide, whole);
-        out.radius = wide;
-        if (lostFrames_ % 2 == 0) {
-            // The step keeps the coarse search near the cost of radius m, but the coarse box at
-            // least 4 pixels on its shorter side, so that its histogram still means something.
-            const int finest = std::max(1, std::min(box_.width, box_.height) / 4);
-            const int step = std::clamp((wide + std::max(m, 8) - 1) / std::max(m, 8), 1, finest);
-            searchBox = coarseCandidate(image, wide, step);
-            radius = step;
-        }
+    const SearchPlan plan = searchPlan(image, &out);
+    const Cues cues = locate(image, plan, templateOn, &out);
+    judge(cues, templateOn, &out);
+    const bool learnNow = state_ == TargetState::Lost
+        ? decideWhileLost(cues, image.bounds(), &out)
+        : decideWhileTracking(image, cues, templateOn, &out);
+    if (learnNow)
+        learn(image, params_.colorLearningRate, params_.templateCue.learningRate);
+
+    out.box = box_;
+    if (state_ == TargetState::Tracking) {
+        constexpr double kSmoothing = 0.3;
+        velocityX_ += kSmoothing * (cues.dx - velocityX_);
+        velocityY_ += kSmoothing * (cues.dy - velocityY_);
+        ++motionFrames_;
     }
+    out.dx = cues.dx;
+    out.dy = cues.dy;
+    out.state = state_;
+    lastConfidence_ = out.confidence;
+    out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
+    out.outOfView = state_ == TargetState::Lost && outOfView_;
+    if (result)
+        *result = out;
+    return Status::ok();
+}
 
+double Tracker::selfMerit() const
+{
+    return model_.selfMerit > 0 ? static_cast<double>(model_.selfMerit) : 1.0;
+}
+
+Tracker::SearchPlan Tracker::searchPlan(const ImageView &image, TrackResult *out)
+{
+    // Around the box with radius m; while lost, alternately around the last seen place (where
+    // an occluded target reappears) and over an area that doubles each frame up to the whole
+    // frame, searched coarsely at the same cost and refined at full resolution around the best
+    // coarse window. No frame costs more than a few searches of radius m.
+    const int m = params_.searchRadius;
+    SearchPlan plan{box_, m};
+    out->radius = m;
+    if (state_ != TargetState::Lost)
+        return plan;
+    const int whole = std::max(width_, height_);
+    int wide = std::max(m, 1);
+    for (int i = 0; i < lostFrames_ && wide < whole; ++i)
+        wide *= 2;
+    wide = std::min(wide, whole);
+    out->radius = wide;
+    if (lostFrames_ % 2 == 0) {
+        // The step keeps the coarse search near the cost of radius m, but the coarse box at
+        // least 4 pixels on its shorter side, so that its histogram still means something.
+        const int finest = std::max(1, std::min(box_.width, box_.height) / 4);
+        const int step = std::clamp((wide + std::max(m, 8) - 1) / std::max(m, 8), 1, finest);
+        plan.box = coarseCandidate(image, wide, step);
+        plan.radius = step;
+    }
+    return plan;
+}
+
+Tracker::Cues Tracker::locate(
+    const ImageView &image, const SearchPlan &plan, bool templateOn, TrackResult *out)
+{
+    const Box bounds = image.bounds();
+    const int m = params_.searchRadius;
     const bool slow = motionFrames_ >= kAutoWarmUp
         && std::hypot(velocityX_, velocityY_) < params_.particle.autoMaxSpeed;
     const bool useParticles = state_ == TargetState::Tracking
@@ -372,61 +410,62 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
         particles_.reset(); // started afresh, at the current box, when motion calms down
     usedParticles_ = useParticles;
 
-    const double self = model_.selfMerit > 0 ? static_cast<double>(model_.selfMerit) : 1.0;
-    int bestDx = 0, bestDy = 0;
-    std::int64_t bestMerit = 0;
-    double bestTemplate = 0.0;
+    Cues cues;
     if (useParticles) {
         if (!particles_) {
             particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
             particles_->reset(box_);
         }
         const ParticleFilter::Step step
-            = particles_->step(indexMap(image, expand(searchBox, radius), &scratch_), box_, m,
+            = particles_->step(indexMap(image, expand(plan.box, plan.radius), &scratch_), box_, m,
                 bounds, model_.target, model_.weightsFixed, &particleCost_);
-        bestDx = step.box.x - box_.x;
-        bestDy = step.box.y - box_.y;
-        bestMerit = step.merit;
+        cues.dx = step.box.x - box_.x;
+        cues.dy = step.box.y - box_.y;
+        cues.merit = step.merit;
         if (templateOn) {
             std::vector<float> response;
             FeatureMap features;
             extractFeatures(image, patchAt(centerX_, centerY_, scale_), &features);
             filter_.respond(features, &response);
-            bestTemplate = CorrelationFilter::sampleResponse(response, gridW_, gridH_,
-                bestDx * gridW_ / (patchW_ * scale_), bestDy * gridH_ / (patchH_ * scale_));
+            cues.templateValue = CorrelationFilter::sampleResponse(response, gridW_, gridH_,
+                cues.dx * gridW_ / (patchW_ * scale_), cues.dy * gridH_ / (patchH_ * scale_));
         }
-    } else {
-        // The local search: centred on the predicted place, sized by the speed, while the
-        // last frame was confident; it widens to the paper's search when its best window lies
-        // on its edge.
-        Box area = searchBox;
-        int areaRadius = radius;
-        const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
-        AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_),
-            area, areaRadius, templateOn, self);
-        if (local && found.onEdge) {
-            found = searchArea(image, indexMap(image, expand(searchBox, radius), &scratch_),
-                searchBox, radius, templateOn, self);
-            out.widened = true;
-        } else if (local) {
-            searchBox = area;
-            out.radius = areaRadius;
-        }
-        out.localSearch = local && !out.widened;
-        bestDx = found.dx;
-        bestDy = found.dy;
-        bestMerit = found.merit;
-        bestTemplate = found.templateValue;
-        out.templateWeight = templateOn ? found.weight : 0.0;
-        // Search boxes of the lost sweep and of the local search are not where the box is:
-        // express the result as a move of the box.
-        bestDx += searchBox.x - box_.x;
-        bestDy += searchBox.y - box_.y;
+        return cues;
     }
+    // The local search: centred on the predicted place, sized by the speed, while the last
+    // frame was confident; it widens to the paper's search when its best window lies on its
+    // edge.
+    const double self = selfMerit();
+    Box searchBox = plan.box;
+    Box area = plan.box;
+    int areaRadius = plan.radius;
+    const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
+    AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_), area,
+        areaRadius, templateOn, self);
+    if (local && found.onEdge) {
+        found = searchArea(image, indexMap(image, expand(plan.box, plan.radius), &scratch_),
+            plan.box, plan.radius, templateOn, self);
+        out->widened = true;
+    } else if (local) {
+        searchBox = area;
+        out->radius = areaRadius;
+    }
+    out->localSearch = local && !out->widened;
+    out->templateWeight = templateOn ? found.weight : 0.0;
+    // Search boxes of the lost sweep and of the local search are not where the box is: express
+    // the result as a move of the box.
+    cues.dx = found.dx + searchBox.x - box_.x;
+    cues.dy = found.dy + searchBox.y - box_.y;
+    cues.merit = found.merit;
+    cues.templateValue = found.templateValue;
+    return cues;
+}
 
-    out.merit = fixedToDouble(bestMerit);
-    out.colorConfidence = bestMerit / self;
-    out.templateResponse = bestTemplate;
+void Tracker::judge(const Cues &cues, bool templateOn, TrackResult *out) const
+{
+    out->merit = fixedToDouble(cues.merit);
+    out->colorConfidence = cues.merit / selfMerit();
+    out->templateResponse = cues.templateValue;
     // The confidence fuses the chosen place's cues with the set weight (not this frame's
     // adaptive one: when the target vanishes, the colour's flat map hands the choice to the
     // template, but the colour's collapse must still show) over the same fusion of each cue's
@@ -434,104 +473,73 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     const double w = params_.templateCue.weight;
     const double typical
         = templateOn ? w * typicalTemplate_ + (1.0 - w) * typicalColor_ : typicalColor_;
-    const double judged = templateOn ? w * out.templateResponse + (1.0 - w) * out.colorConfidence
-                                     : out.colorConfidence;
-    out.confidence = typical > 0 ? std::clamp(judged / typical, 0.0, 1.0) : 0.0;
+    const double judged = templateOn ? w * out->templateResponse + (1.0 - w) * out->colorConfidence
+                                     : out->colorConfidence;
+    out->confidence = typical > 0 ? std::clamp(judged / typical, 0.0, 1.0) : 0.0;
+}
 
-    const bool lossEnabled = params_.lostThreshold > 0.0;
-    bool learnNow = false;
-    if (state_ == TargetState::Lost) {
-        Box candidate = box_;
-        candidate.x += bestDx;
-        candidate.y += bestDy;
-        // A target that left through the border comes back through it.
-        const bool mayRegain = !outOfView_ || atBorder(candidate);
-        if (out.confidence >= params_.reacquireThreshold && mayRegain) {
-            outOfView_ = false;
-            state_ = TargetState::Tracking;
-            out.event = TargetEvent::Reacquired;
-            lostFrames_ = 0;
-            lowFrames_ = 0;
-            centerX_ += bestDx;
-            centerY_ += bestDy;
-            setBoxFromState(bounds);
-            if (particles_)
-                particles_->reset(box_);
-            learnNow = true;
-        } else {
-            ++lostFrames_; // the model stays frozen, the box where it was last seen
-        }
-    } else {
-        centerX_ += bestDx;
-        centerY_ += bestDy;
-        if (lossEnabled && out.confidence < params_.lostThreshold) {
-            setBoxFromState(bounds);
-            if (++lowFrames_ >= params_.lostAfterFrames) {
-                state_ = TargetState::Lost;
-                out.event = TargetEvent::Lost;
-                lostFrames_ = 1;
-                // The frames below the threshold followed whatever hid the target: it was last
-                // seen where the last confident frame put it.
-                centerX_ = lastGoodX_;
-                centerY_ = lastGoodY_;
-                setBoxFromState(bounds);
-                outOfView_ = atBorder(box_);
-            }
-        } else {
-            lowFrames_ = 0;
-            const bool scaleDue = scaleEstimator_.countFrame(params_.scale);
-            if (templateOn && params_.scale.enabled && scaleDue)
-                stepScale(image);
-            setBoxFromState(bounds);
-            learnNow = out.confidence >= params_.learnThreshold;
-            if (learnNow && params_.adapt.enabled) {
-                // Section 5: the borders follow the significant colours of the new frame,
-                // judged by the weights learned on the last one.
-                // (Its own map: the borders may move as far as the map reaches.)
-                quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
-                box_ = adaptBorders(
-                    scratch_, box_, *model_.weights, params_.adapt, bounds, adaptDensity_);
-                centerX_ = box_.x + box_.width / 2.0;
-                centerY_ = box_.y + box_.height / 2.0;
-                // The template's patch follows the area (its aspect stays the first box's).
-                scale_ *= std::sqrt(static_cast<double>(box_.area()) / (sizeW_ * sizeH_));
-                sizeW_ = box_.width;
-                sizeH_ = box_.height;
-            }
-            // The last seen place, where a lost target is put back, is the last frame sure
-            // enough to have regained it: a frame between the two thresholds may already sit
-            // on whatever took the box.
-            if (out.confidence >= params_.reacquireThreshold) {
-                lastGoodX_ = centerX_;
-                lastGoodY_ = centerY_;
-            }
-            // The typical score is the mean of the first box's and the tracked frames' scores
-            // for the first 20 frames, then follows them slowly.
-            constexpr double kTypicalRate = 0.05;
-            ++typicalCount_;
-            const double rate = std::max(kTypicalRate, 1.0 / typicalCount_);
-            typicalTemplate_ += rate * (out.templateResponse - typicalTemplate_);
-            typicalColor_ += rate * (out.colorConfidence - typicalColor_);
-        }
+bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *out)
+{
+    Box candidate = box_;
+    candidate.x += cues.dx;
+    candidate.y += cues.dy;
+    // A target that left through the border comes back through it.
+    const bool mayRegain = !outOfView_ || atBorder(candidate);
+    if (out->confidence < params_.reacquireThreshold || !mayRegain) {
+        ++lostFrames_; // the model stays frozen, the box where it was last seen
+        return false;
     }
-    if (learnNow)
-        learn(image, params_.colorLearningRate, params_.templateCue.learningRate);
-    out.box = box_;
-    if (state_ == TargetState::Tracking) {
-        constexpr double kSmoothing = 0.3;
-        velocityX_ += kSmoothing * (bestDx - velocityX_);
-        velocityY_ += kSmoothing * (bestDy - velocityY_);
-        ++motionFrames_;
+    outOfView_ = false;
+    state_ = TargetState::Tracking;
+    out->event = TargetEvent::Reacquired;
+    lostFrames_ = 0;
+    lowFrames_ = 0;
+    centerX_ += cues.dx;
+    centerY_ += cues.dy;
+    setBoxFromState(bounds);
+    if (particles_)
+        particles_->reset(box_);
+    return true;
+}
+
+bool Tracker::decideWhileTracking(
+    const ImageView &image, const Cues &cues, bool templateOn, TrackResult *out)
+{
+    const Box bounds = image.bounds();
+    centerX_ += cues.dx;
+    centerY_ += cues.dy;
+    if (params_.lostThreshold > 0.0 && out->confidence < params_.lostThreshold) {
+        setBoxFromState(bounds);
+        if (++lowFrames_ >= params_.lostAfterFrames) {
+            state_ = TargetState::Lost;
+            out->event = TargetEvent::Lost;
+            lostFrames_ = 1;
+            // The frames below the threshold followed whatever hid the target: it was last
+            // seen where the last confident frame put it.
+            centerX_ = lastGoodX_;
+            centerY_ = lastGoodY_;
+            setBoxFromState(bounds);
+            outOfView_ = atBorder(box_);
+        }
+        return false;
     }
-    out.dx = bestDx;
-    out.dy = bestDy;
-    out.state = state_;
-    lastConfidence_ = out.confidence;
-    out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
-    out.outOfView = state_ == TargetState::Lost && outOfView_;
-    if (result)
-        *result = out;
-    return Status::ok();
+    lowFrames_ = 0;
+    const bool scaleDue = scaleEstimator_.countFrame(params_.scale);
+    if (templateOn && params_.scale.enabled && scaleDue)
+        stepScale(image);
+    setBoxFromState(bounds);
+    const bool learnNow = out->confidence >= params_.learnThreshold;
+    if (learnNow && params_.adapt.enabled)
+        adaptBordersTo(image);
+    // The last seen place, where a lost target is put back, is the last frame sure enough to
+    // have regained it: a frame between the two thresholds may already sit on whatever took
+    // the box.
+    if (out->confidence >= params_.reacquireThreshold) {
+        lastGoodX_ = centerX_;
+        lastGoodY_ = centerY_;
+    }
+    followTypical(*out);
+    return learnNow;
 }
 
 void Tracker::stepScale(const ImageView &image)
@@ -547,6 +555,33 @@ void Tracker::stepScale(const ImageView &image)
     scale_ *= e.factor;
     sizeW_ *= e.factor;
     sizeH_ *= e.factor;
+}
+
+void Tracker::adaptBordersTo(const ImageView &image)
+{
+    // Section 5: the borders follow the significant colours of the new frame, judged by the
+    // weights learned on the last one. (Its own map: the borders may move as far as the map
+    // reaches.)
+    quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
+    box_ = adaptBorders(
+        scratch_, box_, *model_.weights, params_.adapt, image.bounds(), adaptDensity_);
+    centerX_ = box_.x + box_.width / 2.0;
+    centerY_ = box_.y + box_.height / 2.0;
+    // The template's patch follows the area (its aspect stays the first box's).
+    scale_ *= std::sqrt(static_cast<double>(box_.area()) / (sizeW_ * sizeH_));
+    sizeW_ = box_.width;
+    sizeH_ = box_.height;
+}
+
+void Tracker::followTypical(const TrackResult &out)
+{
+    // The typical score is the mean of the first box's and the tracked frames' scores for the
+    // first 20 frames, then follows them slowly.
+    constexpr double kTypicalRate = 0.05;
+    ++typicalCount_;
+    const double rate = std::max(kTypicalRate, 1.0 / typicalCount_);
+    typicalTemplate_ += rate * (out.templateResponse - typicalTemplate_);
+    typicalColor_ += rate * (out.colorConfidence - typicalColor_);
 }
 
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)

@@ -117,10 +117,44 @@ public:
     void setFrameMap(const FrameIndexMap *map) { frameMap_ = map; }
 
 private:
-    void learn(const ImageView &image, double colorRate, double templateRate);
+    // One frame, in the order update() runs it: where to search, the cues' choice there, its
+    // confidence, the decision (lose, regain, hold; while tracking the scale step, the borders
+    // and the typical score), and learning.
+    struct SearchPlan {
+        Box box; // the displacement area is `radius` around this box
+        int radius = 0;
+    };
+    // The chosen move of the box and each cue's value there.
+    struct Cues {
+        int dx = 0, dy = 0;
+        std::int64_t merit = 0; // fixed point
+        double templateValue = 0.0;
+    };
+    // Around the box with radius m; while lost, the lost search (last seen place or a wide
+    // coarse sweep, in turn). Sets out->radius.
+    SearchPlan searchPlan(const ImageView &image, TrackResult *out);
+    // The particle filter's or the (local) exhaustive search's choice, the colour merit fused
+    // with the template. Sets out's radius, localSearch, widened and templateWeight.
+    Cues locate(const ImageView &image, const SearchPlan &plan, bool templateOn, TrackResult *out);
+    // The cues' values in out and the fused confidence against their typical values.
+    void judge(const Cues &cues, bool templateOn, TrackResult *out) const;
+    // Lost: regain at the cues' choice, or stay lost. Returns whether this frame learns.
+    bool decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *out);
+    // Tracking: follow the cues; lose after lostAfterFrames low frames, else the scale step,
+    // the borders and the typical score. Returns whether this frame learns.
+    bool decideWhileTracking(
+        const ImageView &image, const Cues &cues, bool templateOn, TrackResult *out);
     // The scale estimate at the new place, and the change when the size limits and the colours
     // allow it.
     void stepScale(const ImageView &image);
+    // Section 5's border adjustment of the new box.
+    void adaptBordersTo(const ImageView &image);
+    // The running typical template response and colour confidence follow a tracked frame.
+    void followTypical(const TrackResult &out);
+    // The model's merit against itself (1 when it has none), the colour confidence's yardstick.
+    double selfMerit() const;
+
+    void learn(const ImageView &image, double colorRate, double templateRate);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
     void setBoxFromState(const Box &bounds);
     // The best window of a coarse colour search of `radius` around the box, every step-th pixel.
