@@ -69,7 +69,6 @@ constexpr std::uint32_t kCapTrackingRectangle = 1024; // CAMERA_CAP_FLAGS_HAS_TR
 // CAMERA_TRACKING_STATUS_FLAGS (a bitmask).
 constexpr std::uint8_t kTrackingIdle = 0;
 constexpr std::uint8_t kTrackingActive = 1;
-constexpr std::uint8_t kTrackingError = 2;
 constexpr std::uint8_t kTrackingCoasting = 8;
 // CAMERA_TRACKING_MODE and CAMERA_TRACKING_TARGET_DATA.
 constexpr std::uint8_t kTrackingModeNone = 0;

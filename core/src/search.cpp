@@ -12,15 +12,6 @@
 namespace cht
 {
 
-double merit(
-    const std::vector<double> &weights, const Histogram &target, const Histogram &candidate)
-{
-    double sum = 0.0;
-    for (std::size_t i = 0; i < weights.size(); ++i)
-        sum += weights[i] * std::min(target[i], candidate[i]);
-    return sum;
-}
-
 std::int64_t meritFixed(
     const std::vector<std::int64_t> &weights, const Histogram &target, const Histogram &candidate)
 {

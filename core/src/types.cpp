@@ -56,25 +56,4 @@ double overlap(const Box &a, const Box &b)
     return uni > 0 ? inter / uni : 0.0;
 }
 
-const char *statusCodeName(StatusCode code)
-{
-    switch (code) {
-    case StatusCode::Ok:
-        return "ok";
-    case StatusCode::InvalidArgument:
-        return "invalid argument";
-    case StatusCode::EmptyBox:
-        return "empty box";
-    case StatusCode::BoxOutsideImage:
-        return "box outside image";
-    case StatusCode::UnsupportedFormat:
-        return "unsupported format";
-    case StatusCode::ImageMismatch:
-        return "image mismatch";
-    case StatusCode::NotInitialized:
-        return "not initialized";
-    }
-    return "unknown";
-}
-
 } // namespace cht

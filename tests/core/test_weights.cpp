@@ -193,8 +193,9 @@ TEST(Merit, KnownWindow)
     const std::vector<double> w = {2.0, 0.5, 10.0, 0.0};
     const Histogram t = {3, 4, 1, 9};
     const Histogram x = {5, 2, 0, 9};
-    EXPECT_DOUBLE_EQ(merit(w, t, x), 2.0 * 3 + 0.5 * 2 + 10.0 * 0 + 0.0 * 9);
+    // 2 * 3 + 0.5 * 2 + 10 * 0 + 0 * 9 = 7, exact in fixed point.
     EXPECT_EQ(meritFixed(toFixedWeights(w), t, x), 7LL << kWeightFractionBits);
+    EXPECT_DOUBLE_EQ(fixedToDouble(meritFixed(toFixedWeights(w), t, x)), 7.0);
     EXPECT_DOUBLE_EQ(fixedToDouble(meritFixed(toFixedWeights(w), t, t)), 2.0 * 3 + 0.5 * 4 + 10.0);
 }
 

@@ -13,10 +13,8 @@ namespace cht
 
 class ThreadPool;
 
-// h = sum_i w(i) min(H_T(i), H_X(i)) in double precision (eq. 15).
-double merit(
-    const std::vector<double> &weights, const Histogram &target, const Histogram &candidate);
-// The same sum over fixed-point weights: exact, order-independent.
+// h = sum_i w(i) min(H_T(i), H_X(i)) (eq. 15) over fixed-point weights (toFixedWeights): exact,
+// order-independent.
 std::int64_t meritFixed(
     const std::vector<std::int64_t> &weights, const Histogram &target, const Histogram &candidate);
 

@@ -82,6 +82,4 @@ private:
     std::string message_;
 };
 
-const char *statusCodeName(StatusCode code);
-
 } // namespace cht
