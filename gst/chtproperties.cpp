@@ -263,6 +263,12 @@ std::vector<PropertyRow> buildTable()
             "frame's edge has left the view, and is regained only at the edge (not on a "
             "look-alike inside the frame); 0 = regained anywhere",
             CHT_FIELD(params.borderExit), 0.0, 1.0),
+        doubleRow("motion-bound", "Motion bound",
+            "How far a frame's move may differ from the one the target's velocity predicts, in "
+            "box sides (0..100): a farther choice is not followed, and a lost target is regained "
+            "only within reach of where it can be, where colour and template both agree, never "
+            "on a look-alike seen out of reach; 0 = off",
+            CHT_FIELD(params.motionBound), 0.0, 100.0),
         doubleRow("exclusion-iou", "Exclusion overlap",
             "Two tracked targets whose boxes overlap by at least this IoU (0..1) may not both "
             "keep them: the less confident one is lost (no box, searched for as a lost target) "

@@ -12,6 +12,7 @@ core_tests = {
   'budget' : 'core/test_budget.cpp',
   'robust' : 'core/test_robust.cpp',
   'template' : 'core/test_template.cpp',
+  'scale' : 'core/test_scale.cpp',
   'metrics' : 'core/test_metrics.cpp',
   'scenes' : 'core/test_scenes.cpp',
   'downscale' : 'core/test_downscale.cpp',

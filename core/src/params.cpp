@@ -139,6 +139,13 @@ const Check kChecks[] = {
                 : "border exit share " + num(p.borderExit) + " is outside 0..1";
         },
         [](TrackerParams &p, const TrackerParams &fb) { p.borderExit = fb.borderExit; }},
+    {"motionBound",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.motionBound >= 0.0 && p.motionBound <= 100.0
+                ? std::string()
+                : "motion bound " + num(p.motionBound) + " is outside 0..100";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.motionBound = fb.motionBound; }},
     {"exclusionIou",
         [](const TrackerParams &p, PixelFormat) {
             return inUnit(p.exclusionIou)

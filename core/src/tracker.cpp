@@ -19,11 +19,21 @@ namespace
 {
 // method = Auto searches exhaustively for this many frames before it trusts its velocity.
 constexpr int kAutoWarmUp = 5;
+// A distractor (motionBound) not seen for this many frames is forgotten.
+constexpr long kDistractorMemory = 30;
 } // namespace
 
 const char *targetStateName(TargetState state)
 {
     return state == TargetState::Lost ? "lost" : "tracking";
+}
+
+double regainReach(double motionBound, double meanSide, int frames, double speed)
+{
+    // The bound grows by a fiftieth of the side a frame, and by the speed (the target may have
+    // stopped or doubled its speed, as the tracking frames' bound allows).
+    constexpr double kGrowth = 0.02, kSpeedChange = 1.0;
+    return motionBound * meanSide + frames * (kGrowth * meanSide + kSpeedChange * speed);
 }
 
 Tracker::Tracker(const TrackerParams &params)
@@ -80,6 +90,10 @@ Status Tracker::init(const ImageView &image, const Box &box)
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
     outOfView_ = false;
+    goodVelocityX_ = goodVelocityY_ = 0.0;
+    framesSinceGood_ = 0;
+    frameIndex_ = 0;
+    distractor_ = Distractor();
     scaleEstimator_.reset();
     scale_ = 1.0;
     particles_.reset(); // created at the first particle step
@@ -303,8 +317,29 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
             weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
     }
     static const std::vector<float> colorOnly;
-    const FusedChoice best = chooseFused(
+    FusedChoice best = chooseFused(
         merits, templateOn ? templ : colorOnly, weight, self, params_.templateCue.colorFloor);
+    if (state_ == TargetState::Lost && params_.motionBound > 0.0 && distractor_.valid) {
+        // A lost target is looked for beside the distractor, not on it: when the choice lies
+        // on its track, the distractor is followed there and every place on its track is left
+        // out of a second choice.
+        const double halfW = searchBox.width / 2.0, halfH = searchBox.height / 2.0;
+        const double x0 = searchBox.x + halfW, y0 = searchBox.y + halfH;
+        if (onDistractor(x0 + best.dx, y0 + best.dy)) {
+            // Its track follows only a place that looks like it (a window between it and the
+            // returning target must not pull the track onto the target).
+            TrackResult seen;
+            judge(Cues{best.dx, best.dy, best.merit, best.templateValue}, templateOn, &seen);
+            if (cuesAgree(seen, templateOn))
+                seeDistractor(x0 + best.dx, y0 + best.dy);
+            for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+                for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
+                    if (onDistractor(x0 + dx, y0 + dy))
+                        merits_.at(dx, dy) = 0;
+            best = chooseFused(merits_, templateOn ? templ : colorOnly, weight, self,
+                params_.templateCue.colorFloor);
+        }
+    }
     found.dx = best.dx;
     found.dy = best.dy;
     found.merit = best.merit;
@@ -336,9 +371,13 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     const bool templateOn = params_.templateCue.enabled && filter_.initialized();
     TrackResult out;
 
+    ++frameIndex_;
+    ++framesSinceGood_;
     const SearchPlan plan = searchPlan(image, &out);
-    const Cues cues = locate(image, plan, templateOn, &out);
+    Cues cues = locate(image, plan, templateOn, &out);
     judge(cues, templateOn, &out);
+    if (state_ == TargetState::Tracking && params_.motionBound > 0.0)
+        gateMotion(&cues, &out);
     const bool learnNow = state_ == TargetState::Lost
         ? decideWhileLost(cues, image.bounds(), &out)
         : decideWhileTracking(image, cues, templateOn, &out);
@@ -458,6 +497,15 @@ Tracker::Cues Tracker::locate(
     cues.dy = found.dy + searchBox.y - box_.y;
     cues.merit = found.merit;
     cues.templateValue = found.templateValue;
+    if (params_.motionBound > 0.0 && !merits_.empty()) {
+        // The colour merit where the velocity predicts the box (for the reach's test whether the
+        // target is still there).
+        const int px = static_cast<int>(std::lround(velocityX_)) + box_.x - searchBox.x;
+        const int py = static_cast<int>(std::lround(velocityY_)) + box_.y - searchBox.y;
+        const DisplacementRange &r = merits_.range;
+        if (px >= r.dxMin && px <= r.dxMax && py >= r.dyMin && py <= r.dyMax)
+            cues.predictedMerit = merits_.at(px, py);
+    }
     return cues;
 }
 
@@ -484,12 +532,28 @@ bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *
     candidate.x += cues.dx;
     candidate.y += cues.dy;
     // A target that left through the border comes back through it.
-    const bool mayRegain = !outOfView_ || atBorder(candidate);
+    bool mayRegain = !outOfView_ || atBorder(candidate);
+    if (params_.motionBound > 0.0 && mayRegain && out->confidence >= params_.reacquireThreshold) {
+        // Only where colour and layout both say it is the target, never on the distractor's
+        // track, and (inside the frame) only within reach; a place out of reach that looks
+        // like it is a look-alike's.
+        const double x = candidate.x + candidate.width / 2.0;
+        const double y = candidate.y + candidate.height / 2.0;
+        const bool templateOn = params_.templateCue.enabled && filter_.initialized();
+        if (!cuesAgree(*out, templateOn)) {
+            mayRegain = false;
+        } else if (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y))) {
+            seeDistractor(x, y);
+            mayRegain = false;
+            out->outOfReach = true;
+        }
+    }
     if (out->confidence < params_.reacquireThreshold || !mayRegain) {
         ++lostFrames_; // the model stays frozen, the box where it was last seen
         return false;
     }
     outOfView_ = false;
+    distractor_.valid = false;
     state_ = TargetState::Tracking;
     out->event = TargetEvent::Reacquired;
     lostFrames_ = 0;
@@ -537,6 +601,9 @@ bool Tracker::decideWhileTracking(
     if (out->confidence >= params_.reacquireThreshold) {
         lastGoodX_ = centerX_;
         lastGoodY_ = centerY_;
+        goodVelocityX_ = velocityX_;
+        goodVelocityY_ = velocityY_;
+        framesSinceGood_ = 0;
     }
     followTypical(*out);
     return learnNow;
@@ -582,6 +649,73 @@ void Tracker::followTypical(const TrackResult &out)
     const double rate = std::max(kTypicalRate, 1.0 / typicalCount_);
     typicalTemplate_ += rate * (out.templateResponse - typicalTemplate_);
     typicalColor_ += rate * (out.colorConfidence - typicalColor_);
+}
+
+double Tracker::meanSide() const
+{
+    return std::sqrt(sizeW_ * sizeH_);
+}
+
+void Tracker::gateMotion(Cues *cues, TrackResult *out)
+{
+    // A target may stop, or double its speed, in a frame.
+    const double ex = cues->dx - velocityX_, ey = cues->dy - velocityY_;
+    if (std::hypot(ex, ey) <= params_.motionBound * meanSide() + std::hypot(velocityX_, velocityY_))
+        return;
+    // Only when the target is not where it should be: a box that sits inside a larger target
+    // (or on a shaking camera's view) may jump far and still be on it.
+    if (cues->predictedMerit >= 0
+        && cues->predictedMerit / selfMerit() >= params_.reacquireThreshold * typicalColor_)
+        return;
+    // The target cannot have gone there: it vanished, and whatever the cues found looks like
+    // it. The box moves on as predicted and the frame is unsure.
+    if (out->confidence >= params_.reacquireThreshold)
+        seeDistractor(centerX_ + cues->dx, centerY_ + cues->dy);
+    cues->dx = static_cast<int>(std::lround(velocityX_));
+    cues->dy = static_cast<int>(std::lround(velocityY_));
+    out->confidence = 0.0;
+    out->outOfReach = true;
+}
+
+bool Tracker::withinReach(double x, double y) const
+{
+    const double k = framesSinceGood_;
+    const double px = lastGoodX_ + goodVelocityX_ * k, py = lastGoodY_ + goodVelocityY_ * k;
+    return std::hypot(x - px, y - py) <= regainReach(params_.motionBound, meanSide(),
+               framesSinceGood_, std::hypot(goodVelocityX_, goodVelocityY_));
+}
+
+bool Tracker::cuesAgree(const TrackResult &out, bool templateOn) const
+{
+    const double r = params_.lostThreshold;
+    if (typicalColor_ <= 0.0 || out.colorConfidence < r * typicalColor_)
+        return false;
+    return !templateOn || (typicalTemplate_ > 0.0 && out.templateResponse >= r * typicalTemplate_);
+}
+
+bool Tracker::onDistractor(double x, double y) const
+{
+    if (!distractor_.valid || frameIndex_ - distractor_.frame > kDistractorMemory)
+        return false;
+    const double dt = static_cast<double>(frameIndex_ - distractor_.frame);
+    const double px = distractor_.x + distractor_.vx * dt, py = distractor_.y + distractor_.vy * dt;
+    return std::hypot(x - px, y - py) <= 0.5 * meanSide();
+}
+
+void Tracker::seeDistractor(double x, double y)
+{
+    const long dt = frameIndex_ - distractor_.frame;
+    if (onDistractor(x, y) && dt > 0) {
+        constexpr double kRate = 0.5;
+        distractor_.vx += kRate * ((x - distractor_.x) / dt - distractor_.vx);
+        distractor_.vy += kRate * ((y - distractor_.y) / dt - distractor_.vy);
+    } else if (!onDistractor(x, y)) {
+        distractor_.vx = distractor_.vy = 0.0;
+    }
+    distractor_.valid = true;
+    distractor_.x = x;
+    distractor_.y = y;
+    distractor_.frame = frameIndex_;
 }
 
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "colorhisttrack/tracker.h"
 #include "synth.h"
@@ -277,9 +278,11 @@ TEST(Tracker, ATargetThatLeftThroughTheBorderComesBackThroughIt)
     synth::SequenceSpec s = synth::defaultScene(360, 288, 120, 1, 107);
     synth::makeLeaveAndReturn(s);
     synth::SequenceGenerator gen(s);
-    for (const double exit : {0.0, 0.25}) {
+    for (const auto &[exit, bound] :
+        {std::pair{0.0, 0.0}, std::pair{0.25, 0.0}, std::pair{0.25, 0.7}}) {
         TrackerParams p;
         p.borderExit = exit;
+        p.motionBound = bound; // the reach leaves a target that left the view to the border rule
         Tracker tr(p);
         std::vector<std::uint8_t> rgb;
         gen.render(0, rgb);
@@ -302,6 +305,57 @@ TEST(Tracker, ATargetThatLeftThroughTheBorderComesBackThroughIt)
             EXPECT_GE(outOfView, 13); // at least the frames it is wholly outside
             EXPECT_EQ(r.state, TargetState::Tracking);
             EXPECT_GT(overlap(r.box, gen.truth(0, 79)), 0.7);
+        }
+    }
+}
+
+// Hidden while a look-alike passes (the benchmark's gen-hide): the target vanishes for frames
+// 40-59 and the look-alike crosses its place meanwhile. Without the reach the box jumps to the
+// look-alike when the target vanishes and follows it away; with motion-bound the far jump is
+// refused (the target's own place lost its colours), the target is lost, the look-alike seen
+// out of reach is followed as a distractor and never taken, and the target is regained when
+// it reappears.
+TEST(Tracker, AHiddenTargetIsNotRegainedOnALookalikeThatPassed)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 120, 1, 108);
+    synth::makeHiddenLookalike(s);
+    synth::SequenceGenerator gen(s);
+    for (const double bound : {0.0, 0.5, 0.7}) {
+        TrackerParams p;
+        p.motionBound = bound;
+        Tracker tr(p);
+        std::vector<std::uint8_t> rgb;
+        gen.render(0, rgb);
+        ASSERT_TRUE(tr.init(
+            ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), gen.truth(0, 0)));
+        int onLookalike = 0, shownWhileHidden = 0, outOfReach = 0, firstBack = -1;
+        TrackResult r;
+        for (int n = 1; n < 120; ++n) {
+            gen.render(n, rgb);
+            ASSERT_TRUE(
+                tr.update(ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), &r));
+            const Box target = gen.truth(0, n);
+            const bool tracking = r.state == TargetState::Tracking;
+            if (tracking && overlap(r.box, gen.truth(1, n)) > 0 && overlap(r.box, target) == 0)
+                ++onLookalike;
+            // The frame it vanishes in is still shown (one frame is needed to see it is gone).
+            if (tracking && target.empty() && n > 40)
+                ++shownWhileHidden;
+            if (tracking && n >= 60 && firstBack < 0 && overlap(r.box, target) > 0.5)
+                firstBack = n;
+            outOfReach += r.outOfReach ? 1 : 0;
+        }
+        if (bound == 0.0) {
+            EXPECT_GT(onLookalike, 30) << "without the reach the look-alike takes it";
+            EXPECT_EQ(outOfReach, 0);
+        } else {
+            EXPECT_EQ(onLookalike, 0) << bound;
+            EXPECT_EQ(shownWhileHidden, 0) << bound;
+            EXPECT_GE(outOfReach, 2) << bound; // the frame it vanishes and the look-alike's
+            EXPECT_GE(firstBack, 60) << bound;
+            EXPECT_LE(firstBack, 65) << bound;
+            EXPECT_EQ(r.state, TargetState::Tracking);
+            EXPECT_GT(overlap(r.box, gen.truth(0, 119)), 0.7);
         }
     }
 }

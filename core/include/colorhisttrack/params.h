@@ -235,6 +235,14 @@ struct TrackerParams {
     // that touches an edge the same way (an object comes back into view through the border, and
     // a look-alike inside the frame does not take its id). 0 = off.
     double borderExit = 0.25;
+    // Reach (issue 19): how far, in the box's mean side sqrt(w * h), a frame's move may differ
+    // from the move the target's velocity predicts. A farther choice is not followed (the frame
+    // counts as unsure, confidence 0: the target vanished and something else looks like it);
+    // a lost target is regained only within reach of where it can be (its last confident place
+    // moved on by its velocity, the reach growing with the frames lost), only where colour and
+    // template each reach lostThreshold of their typical value, and never on a look-alike
+    // seen out of reach while it was missing (followed as a distractor). 0 = off.
+    double motionBound = 0.0;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;
@@ -250,8 +258,8 @@ struct TrackerParams {
     {
         return std::tie(colorBits, colorSpace, searchRadius, local, backgroundBorder, weights,
             method, particle, adapt, templateCue, scale, colorLearningRate, learnThreshold,
-            lostThreshold, lostAfterFrames, reacquireThreshold, borderExit, maxLostFrames,
-            exclusionIou);
+            lostThreshold, lostAfterFrames, reacquireThreshold, borderExit, motionBound,
+            maxLostFrames, exclusionIou);
     }
 };
 CHT_TIED_EQUALITY(TrackerParams);

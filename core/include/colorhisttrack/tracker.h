@@ -27,6 +27,12 @@ enum class TargetEvent { None, Lost, Reacquired, Dropped };
 
 const char *targetStateName(TargetState state);
 
+// How far from where it can be (its last confident centre moved on by its velocity then) a
+// target lost `frames` frames after its last confident one may be regained, in pixels:
+// motionBound * meanSide + frames * (meanSide / 50 + speed) (TrackerParams::motionBound;
+// meanSide = sqrt(w * h), speed in pixels per frame).
+double regainReach(double motionBound, double meanSide, int frames, double speed);
+
 // The learned model of one target: H_T and the weighting vector w of the last frame.
 struct ColorModel {
     Histogram target; // H_T
@@ -67,6 +73,9 @@ struct TrackResult {
     // Lost after leaving through the frame's border (TrackerParams::borderExit): it is regained
     // only at the border.
     bool outOfView = false;
+    // The cues' choice was refused as out of reach or on a distractor (TrackerParams::
+    // motionBound): not followed while tracking, not regained while lost.
+    bool outOfReach = false;
 };
 
 class ParticleFilter;
@@ -129,6 +138,9 @@ private:
         int dx = 0, dy = 0;
         std::int64_t merit = 0; // fixed point
         double templateValue = 0.0;
+        // The colour merit where the velocity predicts the box; -1: not measured (motionBound
+        // off, the particle filter, or outside the search area).
+        std::int64_t predictedMerit = -1;
     };
     // Around the box with radius m; while lost, the lost search (last seen place or a wide
     // coarse sweep, in turn). Sets out->radius.
@@ -153,6 +165,23 @@ private:
     void followTypical(const TrackResult &out);
     // The model's merit against itself (1 when it has none), the colour confidence's yardstick.
     double selfMerit() const;
+
+    // Reach (TrackerParams::motionBound), between judge and the decision while tracking: a
+    // choice farther from the predicted move than the bound is not followed (the box moves as
+    // predicted, confidence 0) and, when it looked like the target, is noted as a distractor.
+    void gateMotion(Cues *cues, TrackResult *out);
+    // Whether a lost target may be regained with its centre at (x, y): its last confident
+    // place moved on by the velocity it had there, within a reach that grows with the frames
+    // since then.
+    bool withinReach(double x, double y) const;
+    // Colour and template each at least lostThreshold of their typical value (neither cue says
+    // on its own that this is not the target).
+    bool cuesAgree(const TrackResult &out, bool templateOn) const;
+    // Whether (x, y) lies on the distractor's track (its last place moved on by its velocity).
+    bool onDistractor(double x, double y) const;
+    // The distractor seen at (x, y) this frame: its track goes on, or starts there.
+    void seeDistractor(double x, double y);
+    double meanSide() const;
 
     void learn(const ImageView &image, double colorRate, double templateRate);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
@@ -223,6 +252,18 @@ private:
     double velocityX_ = 0.0, velocityY_ = 0.0;
     double lastConfidence_ = 1.0; // the last update's confidence
     bool outOfView_ = false; // lost after leaving through the border (borderExit)
+    // Reach (motionBound): the velocity at the last confident frame, the frames since it, and a
+    // look-alike seen out of reach while the target was missing.
+    double goodVelocityX_ = 0.0, goodVelocityY_ = 0.0;
+    int framesSinceGood_ = 0;
+    long frameIndex_ = 0; // updates since init
+    struct Distractor {
+        bool valid = false;
+        double x = 0, y = 0; // centre when last seen
+        double vx = 0, vy = 0; // its velocity, pixels per frame
+        long frame = 0; // frameIndex_ when last seen
+    };
+    Distractor distractor_;
     int motionFrames_ = 0;
     bool usedParticles_ = false;
     WindowCost particleCost_;
