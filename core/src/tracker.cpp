@@ -663,9 +663,10 @@ void Tracker::gateMotion(Cues *cues, TrackResult *out)
     if (std::hypot(ex, ey) <= params_.motionBound * meanSide() + std::hypot(velocityX_, velocityY_))
         return;
     // Only when the target is not where it should be: a box that sits inside a larger target
-    // (or on a shaking camera's view) may jump far and still be on it.
-    if (cues->predictedMerit >= 0
-        && cues->predictedMerit / selfMerit() >= params_.reacquireThreshold * typicalColor_)
+    // (or on a shaking camera's view) may jump far and still be on it. Not measured there (the
+    // particle filter, or a prediction outside the search area): no gate.
+    if (cues->predictedMerit < 0
+        || cues->predictedMerit / selfMerit() >= params_.reacquireThreshold * typicalColor_)
         return;
     // The target cannot have gone there: it vanished, and whatever the cues found looks like
     // it. The box moves on as predicted and the frame is unsure.

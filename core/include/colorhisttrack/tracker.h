@@ -167,8 +167,10 @@ private:
     double selfMerit() const;
 
     // Reach (TrackerParams::motionBound), between judge and the decision while tracking: a
-    // choice farther from the predicted move than the bound is not followed (the box moves as
-    // predicted, confidence 0) and, when it looked like the target, is noted as a distractor.
+    // choice farther from the predicted move than the bound, while the colour merit at the
+    // predicted place (measured) is below reacquireThreshold of its typical value, is not
+    // followed (the box moves as predicted, confidence 0) and, when it looked like the target,
+    // is noted as a distractor.
     void gateMotion(Cues *cues, TrackResult *out);
     // Whether a lost target may be regained with its centre at (x, y): its last confident
     // place moved on by the velocity it had there, within a reach that grows with the frames
