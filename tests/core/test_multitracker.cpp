@@ -289,6 +289,9 @@ TEST(MultiTracker, ExclusionLosesTheTargetThatTakesAnothersPlace)
         p.templateCue.enabled = false;
         p.backgroundBorder = 5; // the ring of each square does not reach the other square
         p.exclusionIou = iou;
+        // The reach would refuse the 40-pixel jump itself (the square's own place is empty):
+        // off, so that the search reaches the first square and exclusion is what is tested.
+        p.motionBound = 0.0;
         MultiTracker mt(p, 1);
         auto both = squaresAt({60, 100});
         const ImageView v0 = ImageView::packed(PixelFormat::RGB, both.data(), 720, 240, 100);

@@ -199,6 +199,7 @@ TEST(Tracker, LocalSearchFollowsThePredictionAndWidensAtItsEdge)
     local.templateCue.enabled = false;
     local.searchRadius = 50;
     local.local.radius = 16;
+    local.motionBound = 0.0; // the jump below is a square moved by hand, not a look-alike
     TrackerParams plain = local;
     plain.local.radius = 0;
     Tracker a(local), b(plain);

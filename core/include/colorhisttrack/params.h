@@ -241,8 +241,9 @@ struct TrackerParams {
     // a lost target is regained only within reach of where it can be (its last confident place
     // moved on by its velocity, the reach growing with the frames lost), only where colour and
     // template each reach lostThreshold of their typical value, and never on a look-alike
-    // seen out of reach while it was missing (followed as a distractor). 0 = off.
-    double motionBound = 0.0;
+    // seen out of reach while it was missing (followed as a distractor). 0 = off. (0.7 chosen
+    // on the tune half of the shared set and the generated scenes; docs/benchmarks.md.)
+    double motionBound = 0.7;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;
