@@ -9,6 +9,7 @@
 #include "colorhisttrack/adapt.h"
 #include "colorhisttrack/features.h"
 #include "colorhisttrack/particle.h"
+#include "colorhisttrack/scale.h"
 #include "colorhisttrack/search.h"
 
 namespace cht
@@ -18,11 +19,21 @@ namespace
 {
 // method = Auto searches exhaustively for this many frames before it trusts its velocity.
 constexpr int kAutoWarmUp = 5;
+// A distractor (motionBound) not seen for this many frames is forgotten.
+constexpr long kDistractorMemory = 30;
 } // namespace
 
 const char *targetStateName(TargetState state)
 {
     return state == TargetState::Lost ? "lost" : "tracking";
+}
+
+double regainReach(double motionBound, double meanSide, int frames, double speed)
+{
+    // The bound grows by a fiftieth of the side a frame, and by the speed (the target may have
+    // stopped or doubled its speed, as the tracking frames' bound allows).
+    constexpr double kGrowth = 0.02, kSpeedChange = 1.0;
+    return motionBound * meanSide + frames * (kGrowth * meanSide + kSpeedChange * speed);
 }
 
 Tracker::Tracker(const TrackerParams &params)
@@ -79,7 +90,11 @@ Status Tracker::init(const ImageView &image, const Box &box)
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
     outOfView_ = false;
-    framesSinceScale_ = 0;
+    goodVelocityX_ = goodVelocityY_ = 0.0;
+    framesSinceGood_ = 0;
+    frameIndex_ = 0;
+    distractor_ = Distractor();
+    scaleEstimator_.reset();
     scale_ = 1.0;
     particles_.reset(); // created at the first particle step
     targetShare_.clear();
@@ -97,17 +112,13 @@ Status Tracker::init(const ImageView &image, const Box &box)
     gridW_ = nearestPowerOfTwo(patchW_ * resample / tp.cell, 8, 64);
     gridH_ = nearestPowerOfTwo(patchH_ * resample / tp.cell, 8, 64);
     filter_ = CorrelationFilter();
-    if (tp.enabled) {
-        FeatureMap features;
-        extractFeatures(image, patchAt(centerX_, centerY_, 1.0), &features);
-        filter_.init(features, sizeW_ / patchW_ * gridW_, sizeH_ / patchH_ * gridH_, tp.filter);
-    }
     // The yardstick of the confidence starts at the score of the first box itself (colour
     // confidence 1, the filter's answer to the patch it learned) and follows the tracked frames.
     double selfResponse = 0.0;
     if (tp.enabled) {
         FeatureMap features;
         extractFeatures(image, patchAt(centerX_, centerY_, 1.0), &features);
+        filter_.init(features, sizeW_ / patchW_ * gridW_, sizeH_ / patchH_ * gridH_, tp.filter);
         std::vector<float> response;
         filter_.respond(features, &response);
         selfResponse = response[0];
@@ -269,11 +280,11 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     const double patchCy = searchBox.y + searchBox.height / 2.0;
     if (templateOn) {
         // Kept: the scale estimate and the learning read the same patch when the box stays.
-        cachedGeometry_ = patchAt(patchCx, patchCy, scale_);
-        extractFeatures(image, cachedGeometry_, &cachedFeatures_);
-        filter_.transform(cachedFeatures_, &cachedSpectra_);
-        haveCachedFeatures_ = true;
-        filter_.respond(cachedSpectra_, &response);
+        stayPatch_.geometry = patchAt(patchCx, patchCy, scale_);
+        extractFeatures(image, stayPatch_.geometry, &stayPatch_.features);
+        filter_.transform(stayPatch_.features, &stayPatch_.spectra);
+        stayPatch_.valid = true;
+        filter_.respond(stayPatch_.spectra, &response);
     }
     const double cellX = gridW_ / (patchW_ * scale_);
     const double cellY = gridH_ / (patchH_ * scale_);
@@ -309,8 +320,29 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
             weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
     }
     static const std::vector<float> colorOnly;
-    const FusedChoice best = chooseFused(
+    FusedChoice best = chooseFused(
         merits, templateOn ? templ : colorOnly, weight, self, params_.templateCue.colorFloor);
+    if (state_ == TargetState::Lost && params_.motionBound > 0.0 && distractor_.valid) {
+        // A lost target is looked for beside the distractor, not on it: when the choice lies
+        // on its track, the distractor is followed there and every place on its track is left
+        // out of a second choice.
+        const double halfW = searchBox.width / 2.0, halfH = searchBox.height / 2.0;
+        const double x0 = searchBox.x + halfW, y0 = searchBox.y + halfH;
+        if (onDistractor(x0 + best.dx, y0 + best.dy)) {
+            // Its track follows only a place that looks like it (a window between it and the
+            // returning target must not pull the track onto the target).
+            TrackResult seen;
+            judge(Cues{best.dx, best.dy, best.merit, best.templateValue}, templateOn, &seen);
+            if (cuesAgree(seen, templateOn))
+                seeDistractor(x0 + best.dx, y0 + best.dy);
+            for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+                for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
+                    if (onDistractor(x0 + dx, y0 + dy))
+                        merits_.at(dx, dy) = 0;
+            best = chooseFused(merits_, templateOn ? templ : colorOnly, weight, self,
+                params_.templateCue.colorFloor);
+        }
+    }
     found.dx = best.dx;
     found.dy = best.dy;
     found.merit = best.merit;
@@ -335,40 +367,82 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
                 + ", the tracker was started on " + pixelFormatName(format_) + " "
                 + std::to_string(width_) + "x" + std::to_string(height_)};
 
-    const Box bounds = image.bounds();
-    const int m = params_.searchRadius;
-    haveCachedFeatures_ = false;
+    stayPatch_.valid = false;
     frameStartGoodX_ = lastGoodX_;
     frameStartGoodY_ = lastGoodY_;
     frameStartLostFrames_ = state_ == TargetState::Lost ? lostFrames_ : 0;
     const bool templateOn = params_.templateCue.enabled && filter_.initialized();
     TrackResult out;
-    out.radius = m;
 
-    // Where this frame searches: around the box with radius m; while lost, alternately around
-    // the last seen place (where an occluded target reappears) and over an area that doubles
-    // each frame up to the whole frame, searched coarsely at the same cost and refined at full
-    // resolution around the best coarse window. No frame costs more than a few searches of
-    // radius m.
-    Box searchBox = box_;
-    int radius = m;
-    if (state_ == TargetState::Lost) {
-        const int whole = std::max(width_, height_);
-        int wide = std::max(m, 1);
-        for (int i = 0; i < lostFrames_ && wide < whole; ++i)
-            wide *= 2;
-        wide = std::min(wide, whole);
-        out.radius = wide;
-        if (lostFrames_ % 2 == 0) {
-            // The step keeps the coarse search near the cost of radius m, but the coarse box at
-            // least 4 pixels on its shorter side, so that its histogram still means something.
-            const int finest = std::max(1, std::min(box_.width, box_.height) / 4);
-            const int step = std::clamp((wide + std::max(m, 8) - 1) / std::max(m, 8), 1, finest);
-            searchBox = coarseCandidate(image, wide, step);
-            radius = step;
-        }
+    ++frameIndex_;
+    ++framesSinceGood_;
+    const SearchPlan plan = searchPlan(image, &out);
+    Cues cues = locate(image, plan, templateOn, &out);
+    judge(cues, templateOn, &out);
+    if (state_ == TargetState::Tracking && params_.motionBound > 0.0)
+        gateMotion(&cues, &out);
+    const bool learnNow = state_ == TargetState::Lost
+        ? decideWhileLost(cues, image.bounds(), &out)
+        : decideWhileTracking(image, cues, templateOn, &out);
+    if (learnNow)
+        learn(image, params_.colorLearningRate, params_.templateCue.learningRate);
+
+    out.box = box_;
+    if (state_ == TargetState::Tracking) {
+        constexpr double kSmoothing = 0.3;
+        velocityX_ += kSmoothing * (cues.dx - velocityX_);
+        velocityY_ += kSmoothing * (cues.dy - velocityY_);
+        ++motionFrames_;
     }
+    out.dx = cues.dx;
+    out.dy = cues.dy;
+    out.state = state_;
+    lastConfidence_ = out.confidence;
+    out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
+    out.outOfView = state_ == TargetState::Lost && outOfView_;
+    if (result)
+        *result = out;
+    return Status::ok();
+}
 
+double Tracker::selfMerit() const
+{
+    return model_.selfMerit > 0 ? static_cast<double>(model_.selfMerit) : 1.0;
+}
+
+Tracker::SearchPlan Tracker::searchPlan(const ImageView &image, TrackResult *out)
+{
+    // Around the box with radius m; while lost, alternately around the last seen place (where
+    // an occluded target reappears) and over an area that doubles each frame up to the whole
+    // frame, searched coarsely at the same cost and refined at full resolution around the best
+    // coarse window. No frame costs more than a few searches of radius m.
+    const int m = params_.searchRadius;
+    SearchPlan plan{box_, m};
+    out->radius = m;
+    if (state_ != TargetState::Lost)
+        return plan;
+    const int whole = std::max(width_, height_);
+    int wide = std::max(m, 1);
+    for (int i = 0; i < lostFrames_ && wide < whole; ++i)
+        wide *= 2;
+    wide = std::min(wide, whole);
+    out->radius = wide;
+    if (lostFrames_ % 2 == 0) {
+        // The step keeps the coarse search near the cost of radius m, but the coarse box at
+        // least 4 pixels on its shorter side, so that its histogram still means something.
+        const int finest = std::max(1, std::min(box_.width, box_.height) / 4);
+        const int step = std::clamp((wide + std::max(m, 8) - 1) / std::max(m, 8), 1, finest);
+        plan.box = coarseCandidate(image, wide, step);
+        plan.radius = step;
+    }
+    return plan;
+}
+
+Tracker::Cues Tracker::locate(
+    const ImageView &image, const SearchPlan &plan, bool templateOn, TrackResult *out)
+{
+    const Box bounds = image.bounds();
+    const int m = params_.searchRadius;
     const bool slow = motionFrames_ >= kAutoWarmUp
         && std::hypot(velocityX_, velocityY_) < params_.particle.autoMaxSpeed;
     const bool useParticles = state_ == TargetState::Tracking
@@ -378,61 +452,71 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
         particles_.reset(); // started afresh, at the current box, when motion calms down
     usedParticles_ = useParticles;
 
-    const double self = model_.selfMerit > 0 ? static_cast<double>(model_.selfMerit) : 1.0;
-    int bestDx = 0, bestDy = 0;
-    std::int64_t bestMerit = 0;
-    double bestTemplate = 0.0;
+    Cues cues;
     if (useParticles) {
         if (!particles_) {
             particles_ = std::make_unique<ParticleFilter>(params_.particle, params_.particle.seed);
             particles_->reset(box_);
         }
         const ParticleFilter::Step step
-            = particles_->step(indexMap(image, expand(searchBox, radius), &scratch_), box_, m,
+            = particles_->step(indexMap(image, expand(plan.box, plan.radius), &scratch_), box_, m,
                 bounds, model_.target, model_.weightsFixed, &particleCost_);
-        bestDx = step.box.x - box_.x;
-        bestDy = step.box.y - box_.y;
-        bestMerit = step.merit;
+        cues.dx = step.box.x - box_.x;
+        cues.dy = step.box.y - box_.y;
+        cues.merit = step.merit;
         if (templateOn) {
             std::vector<float> response;
             FeatureMap features;
             extractFeatures(image, patchAt(centerX_, centerY_, scale_), &features);
             filter_.respond(features, &response);
-            bestTemplate = CorrelationFilter::sampleResponse(response, gridW_, gridH_,
-                bestDx * gridW_ / (patchW_ * scale_), bestDy * gridH_ / (patchH_ * scale_));
+            cues.templateValue = CorrelationFilter::sampleResponse(response, gridW_, gridH_,
+                cues.dx * gridW_ / (patchW_ * scale_), cues.dy * gridH_ / (patchH_ * scale_));
         }
-    } else {
-        // The local search: centred on the predicted place, sized by the speed, while the
-        // last frame was confident; it widens to the paper's search when its best window lies
-        // on its edge.
-        Box area = searchBox;
-        int areaRadius = radius;
-        const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
-        AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_),
-            area, areaRadius, templateOn, self);
-        if (local && found.onEdge) {
-            found = searchArea(image, indexMap(image, expand(searchBox, radius), &scratch_),
-                searchBox, radius, templateOn, self);
-            out.widened = true;
-        } else if (local) {
-            searchBox = area;
-            out.radius = areaRadius;
-        }
-        out.localSearch = local && !out.widened;
-        bestDx = found.dx;
-        bestDy = found.dy;
-        bestMerit = found.merit;
-        bestTemplate = found.templateValue;
-        out.templateWeight = templateOn ? found.weight : 0.0;
-        // Search boxes of the lost sweep and of the local search are not where the box is:
-        // express the result as a move of the box.
-        bestDx += searchBox.x - box_.x;
-        bestDy += searchBox.y - box_.y;
+        return cues;
     }
+    // The local search: centred on the predicted place, sized by the speed, while the last
+    // frame was confident; it widens to the paper's search when its best window lies on its
+    // edge.
+    const double self = selfMerit();
+    Box searchBox = plan.box;
+    Box area = plan.box;
+    int areaRadius = plan.radius;
+    const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
+    AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_), area,
+        areaRadius, templateOn, self);
+    if (local && found.onEdge) {
+        found = searchArea(image, indexMap(image, expand(plan.box, plan.radius), &scratch_),
+            plan.box, plan.radius, templateOn, self);
+        out->widened = true;
+    } else if (local) {
+        searchBox = area;
+        out->radius = areaRadius;
+    }
+    out->localSearch = local && !out->widened;
+    out->templateWeight = templateOn ? found.weight : 0.0;
+    // Search boxes of the lost sweep and of the local search are not where the box is: express
+    // the result as a move of the box.
+    cues.dx = found.dx + searchBox.x - box_.x;
+    cues.dy = found.dy + searchBox.y - box_.y;
+    cues.merit = found.merit;
+    cues.templateValue = found.templateValue;
+    if (params_.motionBound > 0.0 && !merits_.empty()) {
+        // The colour merit where the velocity predicts the box (for the reach's test whether the
+        // target is still there).
+        const int px = static_cast<int>(std::lround(velocityX_)) + box_.x - searchBox.x;
+        const int py = static_cast<int>(std::lround(velocityY_)) + box_.y - searchBox.y;
+        const DisplacementRange &r = merits_.range;
+        if (px >= r.dxMin && px <= r.dxMax && py >= r.dyMin && py <= r.dyMax)
+            cues.predictedMerit = merits_.at(px, py);
+    }
+    return cues;
+}
 
-    out.merit = fixedToDouble(bestMerit);
-    out.colorConfidence = bestMerit / self;
-    out.templateResponse = bestTemplate;
+void Tracker::judge(const Cues &cues, bool templateOn, TrackResult *out) const
+{
+    out->merit = fixedToDouble(cues.merit);
+    out->colorConfidence = cues.merit / selfMerit();
+    out->templateResponse = cues.templateValue;
     // The confidence fuses the chosen place's cues with the set weight (not this frame's
     // adaptive one: when the target vanishes, the colour's flat map hands the choice to the
     // template, but the colour's collapse must still show) over the same fusion of each cue's
@@ -440,153 +524,202 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
     const double w = params_.templateCue.weight;
     const double typical
         = templateOn ? w * typicalTemplate_ + (1.0 - w) * typicalColor_ : typicalColor_;
-    const double judged = templateOn ? w * out.templateResponse + (1.0 - w) * out.colorConfidence
-                                     : out.colorConfidence;
-    out.confidence = typical > 0 ? std::clamp(judged / typical, 0.0, 1.0) : 0.0;
+    const double judged = templateOn ? w * out->templateResponse + (1.0 - w) * out->colorConfidence
+                                     : out->colorConfidence;
+    out->confidence = typical > 0 ? std::clamp(judged / typical, 0.0, 1.0) : 0.0;
+}
 
-    const bool lossEnabled = params_.lostThreshold > 0.0;
-    bool learnNow = false;
-    if (state_ == TargetState::Lost) {
-        Box candidate = box_;
-        candidate.x += bestDx;
-        candidate.y += bestDy;
-        // A target that left through the border comes back through it.
-        const bool mayRegain = !outOfView_ || atBorder(candidate);
-        if (out.confidence >= params_.reacquireThreshold && mayRegain) {
-            outOfView_ = false;
-            state_ = TargetState::Tracking;
-            out.event = TargetEvent::Reacquired;
-            lostFrames_ = 0;
-            lowFrames_ = 0;
-            centerX_ += bestDx;
-            centerY_ += bestDy;
-            setBoxFromState(bounds);
-            if (particles_)
-                particles_->reset(box_);
-            learnNow = true;
-        } else {
-            ++lostFrames_; // the model stays frozen, the box where it was last seen
-        }
-    } else {
-        centerX_ += bestDx;
-        centerY_ += bestDy;
-        if (lossEnabled && out.confidence < params_.lostThreshold) {
-            setBoxFromState(bounds);
-            if (++lowFrames_ >= params_.lostAfterFrames) {
-                state_ = TargetState::Lost;
-                out.event = TargetEvent::Lost;
-                lostFrames_ = 1;
-                // The frames below the threshold followed whatever hid the target: it was last
-                // seen where the last confident frame put it.
-                centerX_ = lastGoodX_;
-                centerY_ = lastGoodY_;
-                setBoxFromState(bounds);
-                outOfView_ = atBorder(box_);
-            }
-        } else {
-            lowFrames_ = 0;
-            const bool scaleNow
-                = params_.scale.interval <= 1 || framesSinceScale_ + 1 >= params_.scale.interval;
-            ++framesSinceScale_;
-            if (templateOn && params_.scale.enabled && scaleNow) {
-                framesSinceScale_ = 0;
-                // Scale: the template's peak at one step smaller and larger than now.
-                const double steps[3] = {1.0 / params_.scale.step, 1.0, params_.scale.step};
-                double bestPeak = -1e300, stayPeak = 0.0;
-                double chosen = 1.0;
-                for (double s : steps) {
-                    FeatureMap features;
-                    const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_ * s);
-                    CorrelationFilter::Spectra spectra;
-                    const bool searched
-                        = s == 1.0 && haveCachedFeatures_ && geometry == cachedGeometry_;
-                    if (!searched) {
-                        extractFeatures(image, geometry, &features);
-                        filter_.transform(features, &spectra);
-                    }
-                    std::vector<float> response;
-                    filter_.respond(searched ? cachedSpectra_ : spectra, &response);
-                    if (s == 1.0 && !searched) {
-                        // Learning at this size and place reads the same patch.
-                        cachedGeometry_ = geometry;
-                        cachedFeatures_ = std::move(features);
-                        cachedSpectra_ = std::move(spectra);
-                        haveCachedFeatures_ = true;
-                    }
-                    double peak = *std::max_element(response.begin(), response.end());
-                    if (s != 1.0)
-                        peak *= params_.scale.penalty;
-                    else
-                        stayPeak = peak;
-                    if (peak > bestPeak) {
-                        bestPeak = peak;
-                        chosen = s;
-                    }
-                }
-                const double minSide = std::min(sizeW_, sizeH_) * chosen;
-                const double maxW = sizeW_ * chosen, maxH = sizeH_ * chosen;
-                if (chosen != 1.0 && minSide >= params_.scale.minSize && maxW <= width_
-                    && maxH <= height_
-                    && (params_.scale.colorCheck <= 0.0
-                        || bestPeak * params_.scale.penalty > stayPeak // clear enough alone
-                        || colorAgreesWithScale(image, chosen))) {
-                    // A size that changes is estimated again next frame.
-                    framesSinceScale_ = params_.scale.interval;
-                    scale_ *= chosen;
-                    sizeW_ *= chosen;
-                    sizeH_ *= chosen;
-                }
-            }
-            setBoxFromState(bounds);
-            learnNow = out.confidence >= params_.learnThreshold;
-            if (learnNow && params_.adapt.enabled) {
-                // Section 5: the borders follow the significant colours of the new frame,
-                // judged by the weights learned on the last one.
-                // (Its own map: the borders may move as far as the map reaches.)
-                quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
-                box_ = adaptBorders(
-                    scratch_, box_, *model_.weights, params_.adapt, bounds, adaptDensity_);
-                centerX_ = box_.x + box_.width / 2.0;
-                centerY_ = box_.y + box_.height / 2.0;
-                // The template's patch follows the area (its aspect stays the first box's).
-                scale_ *= std::sqrt(static_cast<double>(box_.area()) / (sizeW_ * sizeH_));
-                sizeW_ = box_.width;
-                sizeH_ = box_.height;
-            }
-            // The last seen place, where a lost target is put back, is the last frame sure
-            // enough to have regained it: a frame between the two thresholds may already sit
-            // on whatever took the box.
-            if (out.confidence >= params_.reacquireThreshold) {
-                lastGoodX_ = centerX_;
-                lastGoodY_ = centerY_;
-            }
-            // The typical score is the mean of the first box's and the tracked frames' scores
-            // for the first 20 frames, then follows them slowly.
-            constexpr double kTypicalRate = 0.05;
-            ++typicalCount_;
-            const double rate = std::max(kTypicalRate, 1.0 / typicalCount_);
-            typicalTemplate_ += rate * (out.templateResponse - typicalTemplate_);
-            typicalColor_ += rate * (out.colorConfidence - typicalColor_);
+bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *out)
+{
+    Box candidate = box_;
+    candidate.x += cues.dx;
+    candidate.y += cues.dy;
+    // A target that left through the border comes back through it.
+    bool mayRegain = !outOfView_ || atBorder(candidate);
+    if (params_.motionBound > 0.0 && mayRegain && out->confidence >= params_.reacquireThreshold) {
+        // Only where colour and layout both say it is the target, never on the distractor's
+        // track, and (inside the frame) only within reach; a place out of reach that looks
+        // like it is a look-alike's.
+        const double x = candidate.x + candidate.width / 2.0;
+        const double y = candidate.y + candidate.height / 2.0;
+        const bool templateOn = params_.templateCue.enabled && filter_.initialized();
+        if (!cuesAgree(*out, templateOn)) {
+            mayRegain = false;
+        } else if (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y))) {
+            seeDistractor(x, y);
+            mayRegain = false;
+            out->outOfReach = true;
         }
     }
-    if (learnNow)
-        learn(image, params_.colorLearningRate, params_.templateCue.learningRate);
-    out.box = box_;
-    if (state_ == TargetState::Tracking) {
-        constexpr double kSmoothing = 0.3;
-        velocityX_ += kSmoothing * (bestDx - velocityX_);
-        velocityY_ += kSmoothing * (bestDy - velocityY_);
-        ++motionFrames_;
+    if (out->confidence < params_.reacquireThreshold || !mayRegain) {
+        ++lostFrames_; // the model stays frozen, the box where it was last seen
+        return false;
     }
-    out.dx = bestDx;
-    out.dy = bestDy;
-    out.state = state_;
-    lastConfidence_ = out.confidence;
-    out.lostFrames = state_ == TargetState::Lost ? lostFrames_ : 0;
-    out.outOfView = state_ == TargetState::Lost && outOfView_;
-    if (result)
-        *result = out;
-    return Status::ok();
+    outOfView_ = false;
+    distractor_.valid = false;
+    state_ = TargetState::Tracking;
+    out->event = TargetEvent::Reacquired;
+    lostFrames_ = 0;
+    lowFrames_ = 0;
+    centerX_ += cues.dx;
+    centerY_ += cues.dy;
+    setBoxFromState(bounds);
+    if (particles_)
+        particles_->reset(box_);
+    return true;
+}
+
+bool Tracker::decideWhileTracking(
+    const ImageView &image, const Cues &cues, bool templateOn, TrackResult *out)
+{
+    const Box bounds = image.bounds();
+    centerX_ += cues.dx;
+    centerY_ += cues.dy;
+    if (params_.lostThreshold > 0.0 && out->confidence < params_.lostThreshold) {
+        setBoxFromState(bounds);
+        if (++lowFrames_ >= params_.lostAfterFrames) {
+            state_ = TargetState::Lost;
+            out->event = TargetEvent::Lost;
+            lostFrames_ = 1;
+            // The frames below the threshold followed whatever hid the target: it was last
+            // seen where the last confident frame put it.
+            centerX_ = lastGoodX_;
+            centerY_ = lastGoodY_;
+            setBoxFromState(bounds);
+            outOfView_ = atBorder(box_);
+        }
+        return false;
+    }
+    lowFrames_ = 0;
+    const bool scaleDue = scaleEstimator_.countFrame(params_.scale);
+    if (templateOn && params_.scale.enabled && scaleDue)
+        stepScale(image);
+    setBoxFromState(bounds);
+    const bool learnNow = out->confidence >= params_.learnThreshold;
+    if (learnNow && params_.adapt.enabled)
+        adaptBordersTo(image);
+    // The last seen place, where a lost target is put back, is the last frame sure enough to
+    // have regained it: a frame between the two thresholds may already sit on whatever took
+    // the box.
+    if (out->confidence >= params_.reacquireThreshold) {
+        lastGoodX_ = centerX_;
+        lastGoodY_ = centerY_;
+        goodVelocityX_ = velocityX_;
+        goodVelocityY_ = velocityY_;
+        framesSinceGood_ = 0;
+    }
+    followTypical(*out);
+    return learnNow;
+}
+
+void Tracker::stepScale(const ImageView &image)
+{
+    const ScaleParams &sp = params_.scale;
+    const ScaleEstimate e = scaleEstimator_.estimate(
+        image, filter_, patchAt(centerX_, centerY_, 1.0), scale_, sp, &stayPatch_);
+    if (e.factor == 1.0 || !ScaleEstimator::fits(sp, sizeW_, sizeH_, e.factor, width_, height_))
+        return;
+    if (sp.colorCheck > 0.0 && !e.clear() && !colorAgreesWithScale(image, e.factor))
+        return;
+    scaleEstimator_.changed(sp);
+    scale_ *= e.factor;
+    sizeW_ *= e.factor;
+    sizeH_ *= e.factor;
+}
+
+void Tracker::adaptBordersTo(const ImageView &image)
+{
+    // Section 5: the borders follow the significant colours of the new frame, judged by the
+    // weights learned on the last one. (Its own map: the borders may move as far as the map
+    // reaches.)
+    quantizer_->quantize(image, expand(box_, params_.adapt.maxStep), &scratch_);
+    box_ = adaptBorders(
+        scratch_, box_, *model_.weights, params_.adapt, image.bounds(), adaptDensity_);
+    centerX_ = box_.x + box_.width / 2.0;
+    centerY_ = box_.y + box_.height / 2.0;
+    // The template's patch follows the area (its aspect stays the first box's).
+    scale_ *= std::sqrt(static_cast<double>(box_.area()) / (sizeW_ * sizeH_));
+    sizeW_ = box_.width;
+    sizeH_ = box_.height;
+}
+
+void Tracker::followTypical(const TrackResult &out)
+{
+    // The typical score is the mean of the first box's and the tracked frames' scores for the
+    // first 20 frames, then follows them slowly.
+    constexpr double kTypicalRate = 0.05;
+    ++typicalCount_;
+    const double rate = std::max(kTypicalRate, 1.0 / typicalCount_);
+    typicalTemplate_ += rate * (out.templateResponse - typicalTemplate_);
+    typicalColor_ += rate * (out.colorConfidence - typicalColor_);
+}
+
+double Tracker::meanSide() const
+{
+    return std::sqrt(sizeW_ * sizeH_);
+}
+
+void Tracker::gateMotion(Cues *cues, TrackResult *out)
+{
+    // A target may stop, or double its speed, in a frame.
+    const double ex = cues->dx - velocityX_, ey = cues->dy - velocityY_;
+    if (std::hypot(ex, ey) <= params_.motionBound * meanSide() + std::hypot(velocityX_, velocityY_))
+        return;
+    // Only when the target is not where it should be: a box that sits inside a larger target
+    // (or on a shaking camera's view) may jump far and still be on it. Not measured there (the
+    // particle filter, or a prediction outside the search area): no gate.
+    if (cues->predictedMerit < 0
+        || cues->predictedMerit / selfMerit() >= params_.reacquireThreshold * typicalColor_)
+        return;
+    // The target cannot have gone there: it vanished, and whatever the cues found looks like
+    // it. The box moves on as predicted and the frame is unsure.
+    if (out->confidence >= params_.reacquireThreshold)
+        seeDistractor(centerX_ + cues->dx, centerY_ + cues->dy);
+    cues->dx = static_cast<int>(std::lround(velocityX_));
+    cues->dy = static_cast<int>(std::lround(velocityY_));
+    out->confidence = 0.0;
+    out->outOfReach = true;
+}
+
+bool Tracker::withinReach(double x, double y) const
+{
+    const double k = framesSinceGood_;
+    const double px = lastGoodX_ + goodVelocityX_ * k, py = lastGoodY_ + goodVelocityY_ * k;
+    return std::hypot(x - px, y - py) <= regainReach(params_.motionBound, meanSide(),
+               framesSinceGood_, std::hypot(goodVelocityX_, goodVelocityY_));
+}
+
+bool Tracker::cuesAgree(const TrackResult &out, bool templateOn) const
+{
+    const double r = params_.lostThreshold;
+    if (typicalColor_ <= 0.0 || out.colorConfidence < r * typicalColor_)
+        return false;
+    return !templateOn || (typicalTemplate_ > 0.0 && out.templateResponse >= r * typicalTemplate_);
+}
+
+bool Tracker::onDistractor(double x, double y) const
+{
+    if (!distractor_.valid || frameIndex_ - distractor_.frame > kDistractorMemory)
+        return false;
+    const double dt = static_cast<double>(frameIndex_ - distractor_.frame);
+    const double px = distractor_.x + distractor_.vx * dt, py = distractor_.y + distractor_.vy * dt;
+    return std::hypot(x - px, y - py) <= 0.5 * meanSide();
+}
+
+void Tracker::seeDistractor(double x, double y)
+{
+    const long dt = frameIndex_ - distractor_.frame;
+    if (onDistractor(x, y) && dt > 0) {
+        constexpr double kRate = 0.5;
+        distractor_.vx += kRate * ((x - distractor_.x) / dt - distractor_.vx);
+        distractor_.vy += kRate * ((y - distractor_.y) / dt - distractor_.vy);
+    } else if (!onDistractor(x, y)) {
+        distractor_.vx = distractor_.vy = 0.0;
+    }
+    distractor_.valid = true;
+    distractor_.x = x;
+    distractor_.y = y;
+    distractor_.frame = frameIndex_;
 }
 
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)
@@ -629,14 +762,14 @@ void Tracker::learn(const ImageView &image, double colorRate, double templateRat
 
     if (templateRate > 0.0 && params_.templateCue.enabled && filter_.initialized()) {
         const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_);
-        if (haveCachedFeatures_ && geometry == cachedGeometry_) {
-            filter_.update(cachedSpectra_, templateRate);
+        if (stayPatch_.valid && geometry == stayPatch_.geometry) {
+            filter_.update(stayPatch_.spectra, templateRate);
         } else {
-            extractFeatures(image, geometry, &cachedFeatures_);
-            filter_.update(cachedFeatures_, templateRate);
+            extractFeatures(image, geometry, &stayPatch_.features);
+            filter_.update(stayPatch_.features, templateRate);
         }
     }
-    haveCachedFeatures_ = false;
+    stayPatch_.valid = false;
 }
 
 } // namespace cht

@@ -11,6 +11,7 @@
 #include "colorhisttrack/image.h"
 #include "colorhisttrack/params.h"
 #include "colorhisttrack/quantize.h"
+#include "colorhisttrack/scale.h"
 #include "colorhisttrack/search.h"
 #include "colorhisttrack/types.h"
 #include "colorhisttrack/weights.h"
@@ -25,6 +26,12 @@ enum class TargetState { Tracking, Lost };
 enum class TargetEvent { None, Lost, Reacquired, Dropped };
 
 const char *targetStateName(TargetState state);
+
+// How far from where it can be (its last confident centre moved on by its velocity then) a
+// target lost `frames` frames after its last confident one may be regained, in pixels:
+// motionBound * meanSide + frames * (meanSide / 50 + speed) (TrackerParams::motionBound;
+// meanSide = sqrt(w * h), speed in pixels per frame).
+double regainReach(double motionBound, double meanSide, int frames, double speed);
 
 // The learned model of one target: H_T and the weighting vector w of the last frame.
 struct ColorModel {
@@ -66,6 +73,9 @@ struct TrackResult {
     // Lost after leaving through the frame's border (TrackerParams::borderExit): it is regained
     // only at the border.
     bool outOfView = false;
+    // The cues' choice was refused as out of reach or on a distractor (TrackerParams::
+    // motionBound): not followed while tracking, not regained while lost.
+    bool outOfReach = false;
 };
 
 class ParticleFilter;
@@ -116,6 +126,65 @@ public:
     void setFrameMap(const FrameIndexMap *map) { frameMap_ = map; }
 
 private:
+    // One frame, in the order update() runs it: where to search, the cues' choice there, its
+    // confidence, the decision (lose, regain, hold; while tracking the scale step, the borders
+    // and the typical score), and learning.
+    struct SearchPlan {
+        Box box; // the displacement area is `radius` around this box
+        int radius = 0;
+    };
+    // The chosen move of the box and each cue's value there.
+    struct Cues {
+        int dx = 0, dy = 0;
+        std::int64_t merit = 0; // fixed point
+        double templateValue = 0.0;
+        // The colour merit where the velocity predicts the box; -1: not measured (motionBound
+        // off, the particle filter, or outside the search area).
+        std::int64_t predictedMerit = -1;
+    };
+    // Around the box with radius m; while lost, the lost search (last seen place or a wide
+    // coarse sweep, in turn). Sets out->radius.
+    SearchPlan searchPlan(const ImageView &image, TrackResult *out);
+    // The particle filter's or the (local) exhaustive search's choice, the colour merit fused
+    // with the template. Sets out's radius, localSearch, widened and templateWeight.
+    Cues locate(const ImageView &image, const SearchPlan &plan, bool templateOn, TrackResult *out);
+    // The cues' values in out and the fused confidence against their typical values.
+    void judge(const Cues &cues, bool templateOn, TrackResult *out) const;
+    // Lost: regain at the cues' choice, or stay lost. Returns whether this frame learns.
+    bool decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *out);
+    // Tracking: follow the cues; lose after lostAfterFrames low frames, else the scale step,
+    // the borders and the typical score. Returns whether this frame learns.
+    bool decideWhileTracking(
+        const ImageView &image, const Cues &cues, bool templateOn, TrackResult *out);
+    // The scale estimate at the new place, and the change when the size limits and the colours
+    // allow it.
+    void stepScale(const ImageView &image);
+    // Section 5's border adjustment of the new box.
+    void adaptBordersTo(const ImageView &image);
+    // The running typical template response and colour confidence follow a tracked frame.
+    void followTypical(const TrackResult &out);
+    // The model's merit against itself (1 when it has none), the colour confidence's yardstick.
+    double selfMerit() const;
+
+    // Reach (TrackerParams::motionBound), between judge and the decision while tracking: a
+    // choice farther from the predicted move than the bound, while the colour merit at the
+    // predicted place (measured) is below reacquireThreshold of its typical value, is not
+    // followed (the box moves as predicted, confidence 0) and, when it looked like the target,
+    // is noted as a distractor.
+    void gateMotion(Cues *cues, TrackResult *out);
+    // Whether a lost target may be regained with its centre at (x, y): its last confident
+    // place moved on by the velocity it had there, within a reach that grows with the frames
+    // since then.
+    bool withinReach(double x, double y) const;
+    // Colour and template each at least lostThreshold of their typical value (neither cue says
+    // on its own that this is not the target).
+    bool cuesAgree(const TrackResult &out, bool templateOn) const;
+    // Whether (x, y) lies on the distractor's track (its last place moved on by its velocity).
+    bool onDistractor(double x, double y) const;
+    // The distractor seen at (x, y) this frame: its track goes on, or starts there.
+    void seeDistractor(double x, double y);
+    double meanSide() const;
+
     void learn(const ImageView &image, double colorRate, double templateRate);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
     void setBoxFromState(const Box &bounds);
@@ -174,20 +243,29 @@ private:
     int gridW_ = 0, gridH_ = 0;
     double patchW_ = 0, patchH_ = 0; // patch size at scale 1 (the init box's)
     double scale_ = 1.0; // current size over the init size, for the patch
-    int framesSinceScale_ = 0; // tracked frames since the last scale estimate (scale.interval)
+    ScaleEstimator scaleEstimator_;
     // Running typical template response and colour confidence of the tracked frames.
     double typicalTemplate_ = 0.0, typicalColor_ = 1.0;
     int typicalCount_ = 0; // frames averaged into them so far
     // This frame's features at the new place and size, when the scale step computed them.
-    PatchGeometry cachedGeometry_;
-    FeatureMap cachedFeatures_;
-    CorrelationFilter::Spectra cachedSpectra_; // of cachedFeatures_
-    bool haveCachedFeatures_ = false;
+    PatchFeatures stayPatch_;
 
     // Smoothed velocity (pixels per frame) and frames observed, for method = Auto.
     double velocityX_ = 0.0, velocityY_ = 0.0;
     double lastConfidence_ = 1.0; // the last update's confidence
     bool outOfView_ = false; // lost after leaving through the border (borderExit)
+    // Reach (motionBound): the velocity at the last confident frame, the frames since it, and a
+    // look-alike seen out of reach while the target was missing.
+    double goodVelocityX_ = 0.0, goodVelocityY_ = 0.0;
+    int framesSinceGood_ = 0;
+    long frameIndex_ = 0; // updates since init
+    struct Distractor {
+        bool valid = false;
+        double x = 0, y = 0; // centre when last seen
+        double vx = 0, vy = 0; // its velocity, pixels per frame
+        long frame = 0; // frameIndex_ when last seen
+    };
+    Distractor distractor_;
     int motionFrames_ = 0;
     bool usedParticles_ = false;
     WindowCost particleCost_;
