@@ -545,7 +545,11 @@ bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *
         const bool templateOn = params_.templateCue.enabled && filter_.initialized();
         if (!cuesAgree(*out, templateOn)) {
             mayRegain = false;
-        } else if (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y))) {
+        } else if (params_.method == SearchMethod::Exhaustive
+            && (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y)))) {
+            // (Only with the exhaustive search: with method=auto the reach refused the regains
+            // of an erratic target, tests/core/test_robust.cpp's Auto test, mean IoU 0.15
+            // against 0.75; why is not yet understood, docs/algorithm.md "Limitations".)
             seeDistractor(x, y);
             mayRegain = false;
             out->outOfReach = true;

@@ -542,9 +542,9 @@ TEST(Auto, ChoosesParticlesForSlowTargetsAndExhaustiveForFastOnes)
     automatic.searchRadius = 40;
     automatic.method = SearchMethod::Auto;
     automatic.scale.enabled = false; // positions compared: the size stays the truth's
-    // The method choice is what is tested; the reach is off: with method=auto it loses this
-    // erratic target (mean IoU 0.15 at motion-bound 0.7; docs/algorithm.md, "Limitations").
-    automatic.motionBound = 0.0;
+    // The defaults' motion bound, which with method=auto bounds no regain (it lost this
+    // erratic target when it did: mean IoU 0.15).
+    automatic.motionBound = 0.7;
     EXPECT_GT(usage(smoothScene(1), automatic), 0.85);
     EXPECT_LT(usage(erraticScene(1), automatic), 0.5);
     // On the erratic target it is a compromise: far better than the particle filter alone,
