@@ -29,10 +29,18 @@ gstbase_dep = dependency('gstreamer-base-1.0', version : gst_req, required : get
 gstvideo_dep = dependency('gstreamer-video-1.0', version : gst_req, required : get_option('gst'))
 gstcheck_dep = dependency('gstreamer-check-1.0', version : gst_req,
   required : get_option('tests').enabled() and get_option('gst').enabled())
-opencv_dep = dependency('opencv4', version : '>= 4.5', required : get_option('gst'))
 gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
+# OpenCV is for weightoverlay (its own module), the sequence generator and the benchmark only;
+# the plugin with the four other elements builds without it (-Dopencv=disabled, or none found).
+# Without it opencv_dep is a disabler: the chtoverlay module and every target or test that
+# names it drop out of the build, and no gst/ file needs to know.
+opencv_dep = dependency('opencv4', version : '>= 4.5', required : get_option('opencv'))
+have_opencv = opencv_dep.found()
+if not have_opencv
+  opencv_dep = disabler()
+endif
 
-build_gst = gst_dep.found() and gstbase_dep.found() and gstvideo_dep.found() and opencv_dep.found()
+build_gst = gst_dep.found() and gstbase_dep.found() and gstvideo_dep.found()
 plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
 
 if build_gst
@@ -64,7 +72,7 @@ endif
 summary({
   'GStreamer plugin' : build_gst,
   'Introspection' : introspection_summary,
-  'OpenCV' : opencv_dep.found(),
+  'OpenCV (weightoverlay, generator)' : have_opencv ? 'yes' : 'no: weightoverlay, the sequence generator and the tests that need them skipped',
   'Tests (GoogleTest)' : gtest_dep.found(),
   'Element tests (gstreamer-check)' : gstcheck_dep.found(),
   'Benchmark (OpenCV tracking)' : has_tracking,

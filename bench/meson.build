@@ -6,7 +6,11 @@ metrics_lib = static_library('chtbench-metrics', 'metrics.cpp', dependencies : c
 metrics_dep = declare_dependency(link_with : metrics_lib,
   include_directories : include_directories('.'), dependencies : core_dep)
 
-bench_opencv = dependency('opencv4', version : '>= 4.5', required : get_option('bench'))
+if get_option('bench').enabled() and not have_opencv
+  error('bench: needs OpenCV (-Dopencv)')
+endif
+bench_opencv = have_opencv and not get_option('bench').disabled() ? \
+  dependency('opencv4', version : '>= 4.5') : dependency('', required : false)
 has_tracking = bench_opencv.found() and cpp.has_header('opencv2/tracking.hpp',
   dependencies : bench_opencv)
 if get_option('bench').enabled() and not has_tracking

@@ -1,6 +1,11 @@
 # SPDX-License-Identifier: LGPL-2.1-or-later
 # The sequence generator (used by the demo, the tests and the benchmark) and the examples.
-opencv_codecs_dep = dependency('opencv4', required : get_option('examples'))
+# The generator writes video with OpenCV: not built without it (-Dopencv=disabled, or none found).
+if get_option('examples').enabled() and not have_opencv
+  error('examples: the sequence generator needs OpenCV (-Dopencv)')
+endif
+opencv_codecs_dep = have_opencv and not get_option('examples').disabled() ? \
+  dependency('opencv4') : dependency('', required : false)
 if opencv_codecs_dep.found()
   chtgen = executable('chtgen', 'chtgen.cpp', dependencies : [synth_dep, opencv_codecs_dep])
 endif

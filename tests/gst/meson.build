@@ -20,7 +20,6 @@ gst_test_inc = [tileservo_inc, metapublish_inc, weightoverlay_inc]
 harness_tests = {
   'colorhisttrack' : 'test_colorhisttrack.cpp',
   'tileservo' : 'test_tileservo.cpp',
-  'weightoverlay' : 'test_weightoverlay.cpp',
   'chtmetapublish' : 'test_chtmetapublish.cpp',
   # colorhisttrack's parts on their own: property table, inbox, drag, reporter, ROI walker.
   'parts' : 'test_parts.cpp',
@@ -30,6 +29,10 @@ harness_tests = {
   # tracker-width / tracker-height and normalised boxes.
   'procsize' : 'test_procsize.cpp',
 }
+# weightoverlay's module is built only with OpenCV (-Dopencv).
+if have_opencv
+  harness_tests += {'weightoverlay' : 'test_weightoverlay.cpp'}
+endif
 foreach name, src : harness_tests
   exe = executable('test-gst-' + name, src, dependencies : gst_test_deps,
     include_directories : gst_test_inc)
@@ -37,7 +40,7 @@ foreach name, src : harness_tests
   env = harness_env
   env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
   test('gst-' + name, exe, env : env, suite : 'gst', timeout : 300,
-    depends : [gstcolorhisttrack, gstchtoverlay])
+    depends : name == 'weightoverlay' ? [gstcolorhisttrack, gstchtoverlay] : gstcolorhisttrack)
 endforeach
 
 gstapp_dep = dependency('gstreamer-app-1.0', version : gst_req)
