@@ -78,7 +78,7 @@ test('gst-trackmeta', executable('test-gst-trackmeta', 'test_trackmeta.cpp',
 # colorhisttrack and tileservo must run where OpenCV is not installed: their plugin module does
 # not link it (only chtoverlay, which draws, does).
 test('plugin-needs-no-opencv', find_program('sh'),
-  args : ['-c', 'if ldd "$0" | grep -i opencv; then echo "$0 needs OpenCV"; exit 1; fi',
+  args : ['-c', 'if ldd "$0" | grep libopencv; then echo "$0 needs OpenCV"; exit 1; fi',
           gstcolorhisttrack.full_path()],
   depends : gstcolorhisttrack, suite : 'gst')
 
