@@ -74,7 +74,7 @@ if [ "$(cat "$sysroot/.version" 2> /dev/null)" != "$pbver" ]; then
   rm -rf "$sysroot"
   mkdir -p "$sysroot/debs"
   (cd "$sysroot/debs" && apt-get download -q "libgstreamer-plugins-base1.0-dev:arm64=$pbver" 2>&1 |
-    grep -v '^W: Download is performed unsandboxed')
+    { grep -v '^W: Download is performed unsandboxed' || true; })
   dpkg -x "$sysroot"/debs/libgstreamer-plugins-base1.0-dev_*_arm64.deb "$sysroot"
   libdir=$sysroot/usr/lib/aarch64-linux-gnu
   sed -i "s|^prefix=/usr\$|prefix=$sysroot/usr|" "$libdir"/pkgconfig/*.pc
@@ -131,7 +131,7 @@ echo "arm64: cross build of the plugin and ${#targets[@]} test programs took ${t
 
 # --- 3. Tests under qemu-user ------------------------------------------------------------------
 # meson test runs each cross-built test program through the cross file's exe_wrapper
-# (qemu-aarch64-static); tests that are host scripts are left out (listed below). GStreamer
+# (qemu-aarch64-static); tests that are host scripts are left out (listed above). GStreamer
 # scans plugins in-process (GST_REGISTRY_FORK=no): its scanner child is an arm64 program that
 # the kernel could not start without binfmt.
 t=$SECONDS
@@ -155,7 +155,7 @@ print(f"{len(r)} run under qemu-aarch64: {ok} passed, {len(r) - ok - skip - xfai
 PY
 )
 echo "arm64: tests: $counts (${t_test} s)"
-if aarch64-linux-gnu-readelf -d "$builddir/gst/libgstcolorhisttrack.so" | grep NEEDED | grep -i opencv; then
+if aarch64-linux-gnu-readelf -d "$builddir/gst/libgstcolorhisttrack.so" | grep NEEDED | grep libopencv; then
   echo "arm64: the plugin module links OpenCV" >&2
   exit 1
 fi
