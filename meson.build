@@ -12,6 +12,11 @@ project('colorhisttrack', 'cpp',
   ])
 
 cpp = meson.get_compiler('cpp')
+# No fused multiply-add contraction anywhere (GCC's default for C++ is -ffp-contract=fast): on
+# aarch64, which has FMA, GCC fused a*b+c differently in an optimised path and its plain
+# reference, and the tests that compare them exactly failed under qemu. x86-64 without -mfma
+# has no FMA, so nothing changes there; every architecture now rounds the same products.
+add_project_arguments(cpp.get_supported_arguments('-ffp-contract=off'), language : 'cpp')
 thread_dep = dependency('threads')
 
 # The core comes first, before any GStreamer or GLib dependency object exists, so that
