@@ -35,6 +35,7 @@ if have_opencv
 endif
 foreach name, src : harness_tests
   exe = executable('test-gst-' + name, src, dependencies : gst_test_deps,
+    cpp_args : '-DCHT_HAVE_WEIGHTOVERLAY=@0@'.format(have_opencv ? 1 : 0),
     include_directories : gst_test_inc)
   # One registry file per test: tests run in parallel and must not rewrite each other's.
   env = harness_env

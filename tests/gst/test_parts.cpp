@@ -28,9 +28,13 @@ using chtgst::Settings;
 namespace
 {
 
-// Every element of the project: the property tests run over each.
-const char *const kElements[]
-    = {"colorhisttrack", "tileservo", "chtmetapublish", "mavlinkcamera", "weightoverlay"};
+// Every element of the project: the property tests run over each (weightoverlay only where it
+// is built: with OpenCV, -Dopencv).
+const char *const kElements[] = {"colorhisttrack", "tileservo", "chtmetapublish", "mavlinkcamera",
+#if CHT_HAVE_WEIGHTOVERLAY
+    "weightoverlay"
+#endif
+};
 
 // The element's own properties (not its base classes'), readable and writable, that are
 // settings: roi is a command (it starts targets, it does not read back what it was given).
