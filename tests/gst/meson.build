@@ -20,7 +20,6 @@ gst_test_inc = [tileservo_inc, metapublish_inc, weightoverlay_inc]
 harness_tests = {
   'colorhisttrack' : 'test_colorhisttrack.cpp',
   'tileservo' : 'test_tileservo.cpp',
-  'weightoverlay' : 'test_weightoverlay.cpp',
   'chtmetapublish' : 'test_chtmetapublish.cpp',
   # colorhisttrack's parts on their own: property table, inbox, drag, reporter, ROI walker.
   'parts' : 'test_parts.cpp',
@@ -30,14 +29,19 @@ harness_tests = {
   # tracker-width / tracker-height and normalised boxes.
   'procsize' : 'test_procsize.cpp',
 }
+# weightoverlay's module is built only with OpenCV (-Dopencv).
+if have_opencv
+  harness_tests += {'weightoverlay' : 'test_weightoverlay.cpp'}
+endif
 foreach name, src : harness_tests
   exe = executable('test-gst-' + name, src, dependencies : gst_test_deps,
+    cpp_args : '-DCHT_HAVE_WEIGHTOVERLAY=@0@'.format(have_opencv ? 1 : 0),
     include_directories : gst_test_inc)
   # One registry file per test: tests run in parallel and must not rewrite each other's.
   env = harness_env
   env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry-' + name + '.bin')
   test('gst-' + name, exe, env : env, suite : 'gst', timeout : 300,
-    depends : [gstcolorhisttrack, gstchtoverlay])
+    depends : name == 'weightoverlay' ? [gstcolorhisttrack, gstchtoverlay] : gstcolorhisttrack)
 endforeach
 
 gstapp_dep = dependency('gstreamer-app-1.0', version : gst_req)
@@ -75,7 +79,7 @@ test('gst-trackmeta', executable('test-gst-trackmeta', 'test_trackmeta.cpp',
 # colorhisttrack and tileservo must run where OpenCV is not installed: their plugin module does
 # not link it (only chtoverlay, which draws, does).
 test('plugin-needs-no-opencv', find_program('sh'),
-  args : ['-c', 'if ldd "$0" | grep -i opencv; then echo "$0 needs OpenCV"; exit 1; fi',
+  args : ['-c', 'if ldd "$0" | grep libopencv; then echo "$0 needs OpenCV"; exit 1; fi',
           gstcolorhisttrack.full_path()],
   depends : gstcolorhisttrack, suite : 'gst')
 
