@@ -33,6 +33,7 @@
 #include "gstrun.h"
 #include "json.h"
 #include "metrics.h"
+#include "spread.h"
 #include "synth.h"
 
 #ifndef CHTBENCH_PLUGIN_DIR
@@ -866,23 +867,7 @@ std::string roiString(const std::vector<cht::Box> &boxes)
     return s;
 }
 
-// Boxes spread over a frame, deterministic: a jittered grid of `count` cells.
-std::vector<cht::Box> spreadBoxes(int count, int width, int height, int bw, int bh)
-{
-    std::vector<cht::Box> out;
-    const int cols
-        = std::max(1, static_cast<int>(std::ceil(std::sqrt(count * double(width) / height))));
-    const int rows = (count + cols - 1) / cols;
-    for (int i = 0; i < count; ++i) {
-        const int c = i % cols, r = i / cols;
-        const double cx = (c + 0.5) * width / cols + ((i * 37) % 11 - 5);
-        const double cy = (r + 0.5) * height / rows + ((i * 53) % 9 - 4);
-        const int x = std::clamp(static_cast<int>(cx - bw / 2.0), 0, width - bw);
-        const int y = std::clamp(static_cast<int>(cy - bh / 2.0), 0, height - bh);
-        out.push_back(cht::Box{x, y, bw, bh});
-    }
-    return out;
-}
+using chtbench::spreadBoxes;
 
 std::optional<chtbench::Spread> timeElement(const chtbench::Frames &frames,
     const chtbench::ElementSpec &spec, std::string *error, int *boxesMax = nullptr)
