@@ -145,16 +145,8 @@ rc=0
 meson test -C "$builddir" --no-rebuild --print-errorlogs --num-processes 2 --timeout-multiplier 4 \
   "${tests[@]}" || rc=$?
 t_test=$((SECONDS - t))
-counts=$(/usr/bin/python3 - "$builddir/meson-logs/testlog.json" <<'PY'
-import json, sys
-tests = [json.loads(line) for line in open(sys.argv[1]) if line.strip()]
-r = [t["result"] for t in tests]
-ok, skip, xfail = r.count("OK"), r.count("SKIP"), r.count("EXPECTEDFAIL")
-print(f"{len(r)} run under qemu-aarch64: {ok} passed, {len(r) - ok - skip - xfail} failed, "
-      f"{skip} skipped, {xfail} expected failures")
-PY
-)
-echo "arm64: tests: $counts (${t_test} s)"
+counts=$(/usr/bin/python3 scripts/testlog-counts.py "$builddir/meson-logs/testlog.json")
+echo "arm64: under qemu-aarch64: $counts (${t_test} s)"
 if aarch64-linux-gnu-readelf -d "$builddir/gst/libgstcolorhisttrack.so" | grep NEEDED | grep libopencv; then
   echo "arm64: the plugin module links OpenCV" >&2
   exit 1
@@ -166,14 +158,7 @@ fi
 
 # --- 4. The arm64 .debs ------------------------------------------------------------------------
 t=$SECONDS
-version=$(dpkg-parsechangelog -l debian/changelog -S Version)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-src="$work/colorhisttrack-$version"
-mkdir -p "$src"
-git ls-files -z --cached --others --exclude-standard | while IFS= read -r -d '' f; do
-  [ -e "$f" ] && printf '%s\0' "$f"
-done | xargs -0 cp --parents -t "$src"
+. scripts/source-copy.sh
 # nocheck: no tests at package time (they ran above); nogir: no introspection when cross
 # building (g-ir-scanner would have to run the arm64 dumper); pkg.colorhisttrack.noopencv: no
 # weightoverlay package. -d: libgstreamer-plugins-base1.0-dev:arm64 is in the sysroot, not

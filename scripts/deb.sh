@@ -13,17 +13,9 @@ cd "$(dirname "$0")/.."
 out=${1:-out/deb}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
-version=$(dpkg-parsechangelog -l debian/changelog -S Version)
 multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
 # A copy of the tracked and untracked-but-not-ignored files: no build dirs, no out/.
-src="$work/colorhisttrack-$version"
-mkdir -p "$src"
-git ls-files -z --cached --others --exclude-standard | while IFS= read -r -d '' f; do
-  [ -e "$f" ] && printf '%s\0' "$f"
-done | xargs -0 cp --parents -t "$src"
+. scripts/source-copy.sh
 
 echo "deb: building colorhisttrack $version (log: $out/build.log)"
 if ! (cd "$src" && dpkg-buildpackage -us -uc -b) > "$out/build.log" 2>&1; then

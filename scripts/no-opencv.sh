@@ -47,12 +47,5 @@ unset GST_PLUGIN_PATH_1_0 GST_REGISTRY_1_0
 t=$SECONDS
 rc=0
 meson test -C "$builddir" --print-errorlogs --num-processes 2 || rc=$?
-/usr/bin/python3 - "$builddir/meson-logs/testlog.json" "$((SECONDS - t))" <<'PY'
-import json, sys
-tests = [json.loads(line) for line in open(sys.argv[1]) if line.strip()]
-r = [t["result"] for t in tests]
-ok, skip, xfail = r.count("OK"), r.count("SKIP"), r.count("EXPECTEDFAIL")
-print(f"no-opencv: {len(r)} tests in {sys.argv[2]} s: {ok} passed, {len(r) - ok - skip - xfail} failed, "
-      f"{skip} skipped, {xfail} expected failure(s)")
-PY
+echo "no-opencv: $(/usr/bin/python3 scripts/testlog-counts.py "$builddir/meson-logs/testlog.json") in $((SECONDS - t)) s"
 exit "$rc"
