@@ -542,8 +542,8 @@ TEST(Auto, ChoosesParticlesForSlowTargetsAndExhaustiveForFastOnes)
     automatic.searchRadius = 40;
     automatic.method = SearchMethod::Auto;
     automatic.scale.enabled = false; // positions compared: the size stays the truth's
-    // The defaults' motion bound, which with method=auto bounds no regain (it lost this
-    // erratic target when it did: mean IoU 0.15).
+    // With the motion bound on (opt-in), which with method=auto bounds no regain: it lost this
+    // erratic target when it did (mean IoU 0.15).
     automatic.motionBound = 0.7;
     EXPECT_GT(usage(smoothScene(1), automatic), 0.85);
     EXPECT_LT(usage(erraticScene(1), automatic), 0.5);

@@ -241,9 +241,11 @@ struct TrackerParams {
     // a lost target is regained only within reach of where it can be (its last confident place
     // moved on by its velocity, the reach growing with the frames lost), only where colour and
     // template each reach lostThreshold of their typical value, and never on a look-alike
-    // seen out of reach while it was missing (followed as a distractor). 0 = off. (0.7 chosen
-    // on the tune half of the shared set and the generated scenes; docs/benchmarks.md.)
-    double motionBound = 0.7;
+    // seen out of reach while it was missing (followed as a distractor). 0 = off, the default:
+    // 0.7 (chosen on the tune half of the shared set and the generated scenes) holds on RGB
+    // but loses 0.037 mean AUC through the H.264 round trip (UAVDT_S0601 0.717 -> 0.269: the
+    // compressed colours miss the cue agreement and the regain is refused); docs/benchmarks.md.
+    double motionBound = 0.0;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;
