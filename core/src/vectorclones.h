@@ -7,7 +7,11 @@
 // plain code with ==; a fused a * b + c would round once instead of twice).
 #pragma once
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+// Not under ThreadSanitizer: the loader runs an ifunc's resolver before TSan's runtime is up,
+// and every program linking the core crashed at start (scripts/sanitize.sh thread). The
+// baseline clone alone gives the same results.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)          \
+    && !defined(__SANITIZE_THREAD__)
 #define CHT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 // A helper of such a function, inlined into each clone (so compiled for its target too).
 #define CHT_INLINE_INTO_CLONES __attribute__((always_inline)) inline
