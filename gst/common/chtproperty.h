@@ -304,4 +304,13 @@ void getProperty(GObject *object, guint id, GValue *value, GParamSpec *pspec)
     row->get(priv->settings, value);
 }
 
+// An element whose properties are all its table's: the class's set/get go through the table,
+// and the table's rows are installed with `flags`.
+template <auto table, auto privOf> void installProperties(GObjectClass *klass, GParamFlags flags)
+{
+    klass->set_property = setProperty<table, privOf>;
+    klass->get_property = getProperty<table, privOf>;
+    table().install(klass, flags);
+}
+
 } // namespace chtgst

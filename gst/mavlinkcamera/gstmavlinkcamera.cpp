@@ -1369,8 +1369,6 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
     GST_DEBUG_CATEGORY_INIT(gst_mavlink_camera_debug, "mavlinkcamera", 0,
         "MAVLink camera component with visual tracking");
 
-    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
-    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_mavlink_camera_finalize;
     trans_class->start = GST_DEBUG_FUNCPTR(gst_mavlink_camera_start);
     trans_class->stop = GST_DEBUG_FUNCPTR(gst_mavlink_camera_stop);
@@ -1392,7 +1390,7 @@ static void gst_mavlink_camera_class_init(GstMavlinkCameraClass *klass)
         "colorhisttrack target and get CAMERA_TRACKING_IMAGE_STATUS",
         "colorhisttrack developers");
 
-    propertyTable().install(gobject_class,
+    chtgst::installProperties<propertyTable, privOf>(gobject_class,
         static_cast<GParamFlags>(
             G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY));
 

@@ -721,11 +721,9 @@ static void gst_cht_meta_publish_class_init(GstChtMetaPublishClass *klass)
 
     GST_DEBUG_CATEGORY_INIT(
         gst_cht_meta_publish_debug, "chtmetapublish", 0, "tracking metadata as JSON Lines");
-    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
-    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_cht_meta_publish_finalize;
 
-    propertyTable().install(gobject_class,
+    chtgst::installProperties<propertyTable, privOf>(gobject_class,
         static_cast<GParamFlags>(
             G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY));
 

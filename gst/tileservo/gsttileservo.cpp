@@ -489,11 +489,9 @@ static void gst_tile_servo_class_init(GstTileServoClass *klass)
     GstBaseSinkClass *sink_class = GST_BASE_SINK_CLASS(klass);
 
     GST_DEBUG_CATEGORY_INIT(gst_tile_servo_debug, "tileservo", 0, "servo tile byte sink");
-    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
-    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_tile_servo_finalize;
 
-    propertyTable().install(gobject_class,
+    chtgst::installProperties<propertyTable, privOf>(gobject_class,
         static_cast<GParamFlags>(
             G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING));
 

@@ -489,11 +489,9 @@ static void gst_weight_overlay_class_init(GstWeightOverlayClass *klass)
 
     GST_DEBUG_CATEGORY_INIT(
         gst_weight_overlay_debug, "weightoverlay", 0, "colour fingerprint overlay");
-    gobject_class->set_property = chtgst::setProperty<propertyTable, privOf>;
-    gobject_class->get_property = chtgst::getProperty<propertyTable, privOf>;
     gobject_class->finalize = gst_weight_overlay_finalize;
 
-    propertyTable().install(gobject_class,
+    chtgst::installProperties<propertyTable, privOf>(gobject_class,
         static_cast<GParamFlags>(
             G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING));
 
