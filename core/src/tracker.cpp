@@ -28,12 +28,15 @@ const char *targetStateName(TargetState state)
     return state == TargetState::Lost ? "lost" : "tracking";
 }
 
-double regainReach(double motionBound, double meanSide, int frames, double speed)
+double regainReach(double motionBound, double meanSide, int frames, double drift, double step)
 {
-    // The bound grows by a fiftieth of the side a frame, and by the speed (the target may have
-    // stopped or doubled its speed, as the tracking frames' bound allows).
-    constexpr double kGrowth = 0.02, kSpeedChange = 1.0;
-    return motionBound * meanSide + frames * (kGrowth * meanSide + kSpeedChange * speed);
+    // Centred on the last confident place, not on where the velocity predicts: the target (or
+    // the camera) may have turned back (a disc around the prediction missed UAV123_car16_1's car,
+    // which came back the other way), and an erratic target's velocity averages out while its
+    // steps do not. The bound grows by a fiftieth of the side a frame for what the motion
+    // figures miss.
+    constexpr double kGrowth = 0.02;
+    return motionBound * meanSide + frames * (kGrowth * meanSide + drift + step);
 }
 
 Tracker::Tracker(const TrackerParams &params)
@@ -85,12 +88,12 @@ Status Tracker::init(const ImageView &image, const Box &box)
     lowFrames_ = 0;
     lostFrames_ = 0;
     velocityX_ = velocityY_ = 0.0;
+    step_ = goodDrift_ = goodStep_ = 0.0;
     motionFrames_ = 0;
     typicalTemplate_ = 0.0;
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
     outOfView_ = false;
-    goodVelocityX_ = goodVelocityY_ = 0.0;
     framesSinceGood_ = 0;
     frameIndex_ = 0;
     distractor_ = Distractor();
@@ -392,6 +395,7 @@ Status Tracker::update(const ImageView &image, TrackResult *result)
         constexpr double kSmoothing = 0.3;
         velocityX_ += kSmoothing * (cues.dx - velocityX_);
         velocityY_ += kSmoothing * (cues.dy - velocityY_);
+        step_ += kSmoothing * (std::hypot(cues.dx, cues.dy) - step_);
         ++motionFrames_;
     }
     out.dx = cues.dx;
@@ -545,11 +549,7 @@ bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *
         const bool templateOn = params_.templateCue.enabled && filter_.initialized();
         if (!cuesAgree(*out, templateOn)) {
             mayRegain = false;
-        } else if (params_.method == SearchMethod::Exhaustive
-            && (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y)))) {
-            // (Only with the exhaustive search: with method=auto the reach refused the regains
-            // of an erratic target, tests/core/test_robust.cpp's Auto test, mean IoU 0.15
-            // against 0.75; why is not yet understood, docs/algorithm.md "Limitations".)
+        } else if (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y))) {
             seeDistractor(x, y);
             mayRegain = false;
             out->outOfReach = true;
@@ -608,8 +608,8 @@ bool Tracker::decideWhileTracking(
     if (out->confidence >= params_.reacquireThreshold) {
         lastGoodX_ = centerX_;
         lastGoodY_ = centerY_;
-        goodVelocityX_ = velocityX_;
-        goodVelocityY_ = velocityY_;
+        goodDrift_ = std::hypot(velocityX_, velocityY_);
+        goodStep_ = step_;
         framesSinceGood_ = 0;
     }
     followTypical(*out);
@@ -687,17 +687,19 @@ void Tracker::gateMotion(Cues *cues, TrackResult *out)
 
 bool Tracker::withinReach(double x, double y) const
 {
-    const double k = framesSinceGood_;
-    const double px = lastGoodX_ + goodVelocityX_ * k, py = lastGoodY_ + goodVelocityY_ * k;
-    return std::hypot(x - px, y - py) <= regainReach(params_.motionBound, meanSide(),
-               framesSinceGood_, std::hypot(goodVelocityX_, goodVelocityY_));
+    return std::hypot(x - lastGoodX_, y - lastGoodY_)
+        <= regainReach(params_.motionBound, meanSide(), framesSinceGood_, goodDrift_, goodStep_);
 }
 
 bool Tracker::cuesAgree(const TrackResult &out, bool templateOn) const
 {
-    const double r = params_.lostThreshold;
-    if (typicalColor_ <= 0.0 || out.colorConfidence < r * typicalColor_)
+    // The colour needs only to be there: through an H.264 round trip a small car's colours at
+    // its true place stay near a third of their typical value (UAVDT_S0601), under the
+    // template's share.
+    constexpr double kColorAgreement = 0.2;
+    if (typicalColor_ <= 0.0 || out.colorConfidence < kColorAgreement * typicalColor_)
         return false;
+    const double r = params_.lostThreshold;
     return !templateOn || (typicalTemplate_ > 0.0 && out.templateResponse >= r * typicalTemplate_);
 }
 

@@ -144,7 +144,8 @@ std::vector<PropertyRow<Settings>> buildRows()
             "How far a frame's move may differ from the one the target's velocity predicts, in "
             "box sides (0..100): a farther choice is not followed, and a lost target is regained "
             "only within reach of where it can be, where colour and template both agree, never "
-            "on a look-alike seen out of reach; 0 = off",
+            "on a look-alike seen out of reach; 0 = off (the reach is chosen and measured in "
+            "docs/benchmarks.md)",
             CHT_FIELD(params.motionBound), 0.0, 100.0),
         doubleRow<Settings>("exclusion-iou", "Exclusion overlap",
             "Two tracked targets whose boxes overlap by at least this IoU (0..1) may not both "

@@ -181,3 +181,30 @@ TEST(Metrics, LongTermScoresByHand)
     EXPECT_EQ(set.shown, 8);
     EXPECT_DOUBLE_EQ(wrongShare(set), 0.25);
 }
+
+TEST(Metrics, ReliabilityBinsTheShownBoxesByConfidence)
+{
+    // Frame 0 is the start (not counted). Frames 1-6: IoU 1 at 0.95; IoU 1/3 at 0.9 (the last
+    // bin's edge); no box; a box on the hidden target at 0.6; a box far away at 0.2; IoU 1 at
+    // exactly 1.0 (the last bin includes 1).
+    const RectF sq{0, 0, 16, 16}, off{8, 0, 16, 16}, none{0, 0, 0, 0, false};
+    const std::vector<RectF> truth = {sq, sq, sq, sq, none, sq, sq};
+    const std::vector<RectF> boxes = {sq, sq, off, none, sq, RectF{40, 40, 16, 16}, sq};
+    const std::vector<double> conf = {1.0, 0.95, 0.9, 0.0, 0.6, 0.2, 1.0};
+    const Reliability r = reliability(truth, boxes, conf);
+    EXPECT_EQ(r.bins[0].shown, 1); // [0, 0.5): the far box
+    EXPECT_EQ(r.bins[0].overlapping, 0);
+    EXPECT_EQ(r.bins[1].shown, 1); // [0.5, 0.7): the box on the hidden target
+    EXPECT_EQ(r.bins[1].overlapping, 0);
+    EXPECT_EQ(r.bins[2].shown, 0); // [0.7, 0.9)
+    EXPECT_EQ(r.bins[3].shown, 3); // [0.9, 1]: IoU 1, 1/3, 1
+    EXPECT_EQ(r.bins[3].overlapping, 3);
+    EXPECT_EQ(r.bins[3].half, 2);
+    Reliability sum = r;
+    sum.add(r);
+    EXPECT_EQ(sum.bins[3].shown, 6);
+    EXPECT_EQ(sum.bins[3].half, 4);
+    // Confidences missing for the later frames: those boxes are not counted.
+    EXPECT_EQ(reliability(truth, boxes, {1.0, 0.95}).bins[3].shown, 1);
+    EXPECT_EQ(reliability(truth, boxes, {1.0, -1, -1, -1, -1, -1, -1}).bins[0].shown, 0);
+}

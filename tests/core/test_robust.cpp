@@ -542,9 +542,10 @@ TEST(Auto, ChoosesParticlesForSlowTargetsAndExhaustiveForFastOnes)
     automatic.searchRadius = 40;
     automatic.method = SearchMethod::Auto;
     automatic.scale.enabled = false; // positions compared: the size stays the truth's
-    // With the motion bound on (opt-in), which with method=auto bounds no regain: it lost this
-    // erratic target when it did (mean IoU 0.15).
-    automatic.motionBound = 0.7;
+    // The motion bound is on (the default): its reach grows with the smoothed length of the
+    // target's steps too, so the erratic target (whose velocity averages out) is regained; with
+    // the velocity's length alone, around the place it predicted, it was not (mean IoU 0.15).
+    ASSERT_EQ(automatic.motionBound, 0.7);
     EXPECT_GT(usage(smoothScene(1), automatic), 0.85);
     EXPECT_LT(usage(erraticScene(1), automatic), 0.5);
     // On the erratic target it is a compromise: far better than the particle filter alone,

@@ -110,9 +110,11 @@ TEST(ScaleEstimator, ChoosesTheBestPenalisedPeakAndKeepsTheCurrentPatch)
 
 TEST(RegainReach, GrowsWithTheFramesLostAndTheSpeed)
 {
-    // Bound 0.7 of a 40x90 box (mean side 60): 42 pixels at once.
-    EXPECT_DOUBLE_EQ(regainReach(0.7, 60.0, 0, 3.0), 42.0);
-    // 10 frames later, at 2 px a frame: 42 + 10 * (60 / 50 + 2) = 74.
-    EXPECT_DOUBLE_EQ(regainReach(0.7, 60.0, 10, 2.0), 74.0);
-    EXPECT_DOUBLE_EQ(regainReach(0.0, 60.0, 10, 0.0), 12.0);
+    // Bound 0.7 of a 40x90 box (mean side 60): 42 pixels at once, whatever the motion.
+    EXPECT_DOUBLE_EQ(regainReach(0.7, 60.0, 0, 3.0, 4.0), 42.0);
+    // 10 frames later, drifting at 2 px a frame in steps of 3: 42 + 10 * (60 / 50 + 2 + 3) = 104.
+    EXPECT_DOUBLE_EQ(regainReach(0.7, 60.0, 10, 2.0, 3.0), 104.0);
+    // An erratic target (no drift, steps of 5) still reaches 5 px a frame farther.
+    EXPECT_DOUBLE_EQ(regainReach(0.7, 60.0, 10, 0.0, 5.0), 104.0);
+    EXPECT_DOUBLE_EQ(regainReach(0.0, 60.0, 10, 0.0, 0.0), 12.0);
 }

@@ -238,14 +238,14 @@ struct TrackerParams {
     // Reach (issue 19): how far, in the box's mean side sqrt(w * h), a frame's move may differ
     // from the move the target's velocity predicts. A farther choice is not followed (the frame
     // counts as unsure, confidence 0: the target vanished and something else looks like it);
-    // a lost target is regained only within reach of where it can be (its last confident place
-    // moved on by its velocity, the reach growing with the frames lost), only where colour and
-    // template each reach lostThreshold of their typical value, and never on a look-alike
-    // seen out of reach while it was missing (followed as a distractor). 0 = off, the default:
-    // 0.7 (chosen on the tune half of the shared set and the generated scenes) holds on RGB
-    // but loses 0.037 mean AUC through the H.264 round trip (UAVDT_S0601 0.717 -> 0.269: the
-    // compressed colours miss the cue agreement and the regain is refused); docs/benchmarks.md.
-    double motionBound = 0.0;
+    // a lost target is regained only within reach of where it can be (around its last
+    // confident place, the reach growing with the frames lost and its speed, regainReach), only
+    // where the colour is there (a fifth of its typical value) and the template reaches
+    // lostThreshold of its typical value, and never on a look-alike seen out of reach while it
+    // was missing (followed as a distractor). 0 = off. 0.7 was chosen on the tune half of the
+    // shared set and the generated scenes, and checked on all four decode paths and the
+    // held-out half (docs/benchmarks.md, "Reach").
+    double motionBound = 0.7;
     // Dropping (MultiTracker): a target lost for more than this many frames in a row is
     // removed; 0 = never.
     int maxLostFrames = 0;

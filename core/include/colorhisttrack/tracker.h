@@ -27,11 +27,13 @@ enum class TargetEvent { None, Lost, Reacquired, Dropped };
 
 const char *targetStateName(TargetState state);
 
-// How far from where it can be (its last confident centre moved on by its velocity then) a
-// target lost `frames` frames after its last confident one may be regained, in pixels:
-// motionBound * meanSide + frames * (meanSide / 50 + speed) (TrackerParams::motionBound;
-// meanSide = sqrt(w * h), speed in pixels per frame).
-double regainReach(double motionBound, double meanSide, int frames, double speed);
+// How far from its last confident centre a target lost `frames` frames after its last
+// confident one may be regained, in pixels: motionBound * meanSide + frames * (meanSide / 50 +
+// drift + step) (TrackerParams::motionBound; meanSide = sqrt(w * h); drift, the length of its
+// smoothed velocity then, and step, the smoothed length of its moves then, in pixels per
+// frame: it may have gone on as its velocity said and strayed by a step a frame in any
+// direction, or turned back).
+double regainReach(double motionBound, double meanSide, int frames, double drift, double step);
 
 // The learned model of one target: H_T and the weighting vector w of the last frame.
 struct ColorModel {
@@ -254,9 +256,11 @@ private:
     double velocityX_ = 0.0, velocityY_ = 0.0;
     double lastConfidence_ = 1.0; // the last update's confidence
     bool outOfView_ = false; // lost after leaving through the border (borderExit)
-    // Reach (motionBound): the velocity at the last confident frame, the frames since it, and a
-    // look-alike seen out of reach while the target was missing.
-    double goodVelocityX_ = 0.0, goodVelocityY_ = 0.0;
+    // Reach (motionBound): the smoothed length of the frames' moves (an erratic target's
+    // velocity averages out, its step length does not), the velocity's length and the step's
+    // at the last confident frame, the frames since it, and a look-alike seen out of reach while
+    // the target was missing.
+    double step_ = 0.0, goodDrift_ = 0.0, goodStep_ = 0.0;
     int framesSinceGood_ = 0;
     long frameIndex_ = 0; // updates since init
     struct Distractor {
