@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -418,12 +419,14 @@ struct RunResult {
     int hidden = 0; // frames where the target is invisible (NaN ground truth)
     int boxesWhileHidden = 0; // of those, frames where the tracker still showed a box
     chtbench::LongTermScores longTerm;
+    chtbench::Reliability reliability; // shown boxes by confidence (colorhisttrack's)
     std::vector<RectF> boxes; // as shown, from the start frame (for --dump-boxes)
     bool ran = false;
     std::string error;
 };
 
-RunResult scoreRun(const Sequence &seq, const std::vector<RectF> &boxes, std::vector<double> ms)
+RunResult scoreRun(const Sequence &seq, const std::vector<RectF> &boxes, std::vector<double> ms,
+    const std::vector<double> &confidences = {})
 {
     RunResult r;
     r.ran = true;
@@ -432,6 +435,7 @@ RunResult scoreRun(const Sequence &seq, const std::vector<RectF> &boxes, std::ve
     got.resize(truth.size(), RectF{0, 0, 0, 0, false});
     r.scores = chtbench::score(truth, got);
     r.longTerm = chtbench::longTerm(truth, got);
+    r.reliability = chtbench::reliability(truth, got, confidences);
     for (std::size_t i = 1; i < truth.size(); ++i) {
         if (truth[i].valid && !got[i].valid)
             ++r.missing;
@@ -640,7 +644,7 @@ bool accuracySet(
                             path.c_str(), t.name.c_str(), serr.c_str());
                         return false;
                     }
-                    here[path][t.name] = scoreRun(seq, run->boxes, run->ms);
+                    here[path][t.name] = scoreRun(seq, run->boxes, run->ms, run->confidences);
                     if (!opt.dumpBoxes.empty())
                         dumpBoxes(
                             opt.dumpBoxes, setName, seq, path, t.name, here[path][t.name].boxes);
@@ -706,6 +710,7 @@ bool accuracySet(
     // Summary per path and tracker.
     Json summary = Json::object();
     std::vector<std::string> longTermRows; // "precision recall F wrong%" per tracker and path
+    std::vector<std::pair<std::string, chtbench::Reliability>> reliabilityRows; // "tracker path"
     std::printf("\n%s: mean success AUC over %zu sequences / precision at 20 px / median and p99 "
                 "element ms per frame\n",
         setName.c_str(), seqs.size());
@@ -725,7 +730,9 @@ bool accuracySet(
             std::vector<chtbench::LongTermScores> lt;
             std::vector<double> ms;
             int missing = 0, hidden = 0, shown = 0, scored = 0;
+            chtbench::Reliability rel;
             for (const auto &r : it->second) {
+                rel.add(r.reliability);
                 sc.push_back(r.scores);
                 lt.push_back(r.longTerm);
                 ms.insert(ms.end(), r.rawMs.begin(), r.rawMs.end());
@@ -754,6 +761,21 @@ bool accuracySet(
             tj["boxes_shown"] = lts.shown;
             tj["boxes_wrong"] = lts.wrong;
             tj["wrong_share"] = chtbench::wrongShare(lts);
+            if (std::any_of(std::begin(rel.bins), std::end(rel.bins),
+                    [](const chtbench::ReliabilityBin &b) { return b.shown > 0; })) {
+                Json bins = Json::array();
+                for (int b = 0; b < chtbench::kReliabilityBins; ++b) {
+                    Json bj = Json::object();
+                    bj["from"] = chtbench::kReliabilityEdges[b];
+                    bj["to"] = chtbench::kReliabilityEdges[b + 1];
+                    bj["shown"] = rel.bins[b].shown;
+                    bj["overlapping"] = rel.bins[b].overlapping;
+                    bj["iou_half"] = rel.bins[b].half;
+                    bins.push(bj);
+                }
+                tj["reliability"] = bins;
+                reliabilityRows.emplace_back(t.name + " " + p, rel);
+            }
             longTermRows.push_back(fmt("%.3f", lts.precision) + " " + fmt("%.3f", lts.recall) + " "
                 + fmt("%.3f", lts.f) + " " + fmt("%.1f%%", 100 * chtbench::wrongShare(lts)));
             Json per = Json::array();
@@ -804,6 +826,32 @@ bool accuracySet(
                 std::printf(" %26s",
                     all[p].count(t.name) && row < longTermRows.size() ? longTermRows[row++].c_str()
                                                                       : "-");
+            std::printf("\n");
+        }
+    }
+    // The shown boxes by their confidence: how many overlap the target at all, and by 0.5.
+    if (!reliabilityRows.empty()) {
+        std::printf("%s: shown boxes by confidence: count, share on the target (IoU > 0), share "
+                    "with IoU >= 0.5\n%-16s",
+            setName.c_str(), "tracker path");
+        char cell[64];
+        for (int b = 0; b < chtbench::kReliabilityBins; ++b) {
+            std::snprintf(cell, sizeof cell, "[%.1f, %.1f%s", chtbench::kReliabilityEdges[b],
+                chtbench::kReliabilityEdges[b + 1],
+                b + 1 == chtbench::kReliabilityBins ? "]" : ")");
+            std::printf(" %21s", cell);
+        }
+        std::printf("\n");
+        for (const auto &[name, rel] : reliabilityRows) {
+            std::printf("%-16s", name.c_str());
+            for (const chtbench::ReliabilityBin &b : rel.bins) {
+                if (b.shown == 0)
+                    std::snprintf(cell, sizeof cell, "-");
+                else
+                    std::snprintf(cell, sizeof cell, "%6d %5.1f%% %5.1f%%", b.shown,
+                        100.0 * b.overlapping / b.shown, 100.0 * b.half / b.shown);
+                std::printf(" %21s", cell);
+            }
             std::printf("\n");
         }
     }

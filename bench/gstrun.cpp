@@ -372,6 +372,7 @@ GstPadProbeReturn srcProbe(GstPad *, GstPadProbeInfo *info, gpointer data)
     auto *st = static_cast<ProbeState *>(data);
     GstBuffer *buf = GST_PAD_PROBE_INFO_BUFFER(info);
     RectF box{0, 0, 0, 0, false};
+    double confidence = -1;
     int count = 0;
     gpointer state = nullptr;
     std::vector<TaggedBox> all;
@@ -380,12 +381,16 @@ GstPadProbeReturn srcProbe(GstPad *, GstPadProbeInfo *info, gpointer data)
         auto *roi = reinterpret_cast<GstVideoRegionOfInterestMeta *>(m);
         const RectF b{double(roi->x), double(roi->y), double(roi->w), double(roi->h),
             roi->w > 0 && roi->h > 0};
-        if (count++ == 0)
-            box = b;
         TaggedBox t{0, b};
         if (const GstStructure *p
-            = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack"))
+            = gst_video_region_of_interest_meta_get_param(roi, "colorhisttrack")) {
             gst_structure_get_uint(p, "id", &t.id);
+            gst_structure_get_double(p, "confidence", &t.confidence);
+        }
+        if (count++ == 0) {
+            box = b;
+            confidence = t.confidence;
+        }
         all.push_back(t);
     }
     {
@@ -393,6 +398,7 @@ GstPadProbeReturn srcProbe(GstPad *, GstPadProbeInfo *info, gpointer data)
         st->run->all.push_back(std::move(all));
         st->run->ms.push_back(std::chrono::duration<double, std::milli>(now - st->in).count());
         st->run->boxes.push_back(box);
+        st->run->confidences.push_back(confidence);
         st->run->boxesPerFrameMax = std::max(st->run->boxesPerFrameMax, count);
         ++st->outCount;
     }

@@ -78,6 +78,7 @@ struct ElementSpec {
 struct TaggedBox {
     unsigned id = 0;
     RectF box;
+    double confidence = -1; // its "confidence" parameter, -1 when it has none
 };
 
 // Splits "a=1 b=two" into pairs; false (and `error`) on a word without '='.
@@ -88,6 +89,7 @@ struct ElementRun {
     // One entry per frame pushed: the first ROI meta's box on the element's output buffer,
     // invalid when the buffer had none (or never came out).
     std::vector<RectF> boxes;
+    std::vector<double> confidences; // of those boxes (-1 without a box or a confidence)
     std::vector<double> ms; // element time per frame: sink-pad probe to src-pad probe
     int boxesPerFrameMax = 0;
     std::vector<std::vector<TaggedBox>> all; // every ROI meta of each frame

@@ -187,6 +187,34 @@ LongTermScores longTerm(const std::vector<RectF> &truth, const std::vector<RectF
     return s;
 }
 
+Reliability reliability(const std::vector<RectF> &truth, const std::vector<RectF> &boxes,
+    const std::vector<double> &confidence)
+{
+    Reliability r;
+    for (std::size_t i = 1; i < truth.size() && i < boxes.size() && i < confidence.size(); ++i) {
+        if (!boxes[i].valid || confidence[i] < 0.0)
+            continue;
+        int b = 0;
+        while (b + 1 < kReliabilityBins && confidence[i] >= kReliabilityEdges[b + 1])
+            ++b;
+        const double o = truth[i].valid ? iou(truth[i], boxes[i]) : 0.0;
+        ReliabilityBin &bin = r.bins[b];
+        ++bin.shown;
+        bin.overlapping += o > 0.0 ? 1 : 0;
+        bin.half += o >= 0.5 ? 1 : 0;
+    }
+    return r;
+}
+
+void Reliability::add(const Reliability &other)
+{
+    for (int b = 0; b < kReliabilityBins; ++b) {
+        bins[b].shown += other.bins[b].shown;
+        bins[b].overlapping += other.bins[b].overlapping;
+        bins[b].half += other.bins[b].half;
+    }
+}
+
 LongTermScores averageLongTerm(const std::vector<LongTermScores> &perSequence)
 {
     LongTermScores s;

@@ -63,6 +63,24 @@ inline double wrongShare(const LongTermScores &s)
     return s.shown > 0 ? static_cast<double>(s.wrong) / s.shown : 0.0;
 }
 
+// How far the shown confidence can be trusted (issue 19): the shown boxes (frame 0 left out)
+// in bins of their confidence, and in each how many overlap the target at all (IoU > 0) and
+// how many by at least 0.5. Bin b holds confidences in [kReliabilityEdges[b],
+// kReliabilityEdges[b + 1]); the last bin includes 1.
+inline constexpr double kReliabilityEdges[] = {0.0, 0.5, 0.7, 0.9, 1.0};
+inline constexpr int kReliabilityBins = 4;
+struct ReliabilityBin {
+    int shown = 0, overlapping = 0, half = 0;
+};
+struct Reliability {
+    ReliabilityBin bins[kReliabilityBins];
+    void add(const Reliability &other);
+};
+// confidence[i] belongs to boxes[i]; a box without one (a shorter vector, or a negative
+// value) is not counted.
+Reliability reliability(const std::vector<RectF> &truth, const std::vector<RectF> &boxes,
+    const std::vector<double> &confidence);
+
 // MOTChallenge ground truth (gt.txt: frame,id,x,y,w,h,conf,...; 1-based frames and pixels):
 // per frame (0-based), the people visible in it. Lines with conf 0 (ignored regions) are left
 // out.
