@@ -21,6 +21,10 @@ namespace
 constexpr int kAutoWarmUp = 5;
 // A distractor (motionBound) not seen for this many frames is forgotten.
 constexpr long kDistractorMemory = 30;
+// Exit test (borderExit): a box held at the frame's edge has left the view once the speed it
+// arrived with would have carried it this share of its depth (its width at a side edge, its
+// height at the top or bottom) past the edge.
+constexpr double kExitShare = 1.0;
 } // namespace
 
 const char *targetStateName(TargetState state)
@@ -94,6 +98,7 @@ Status Tracker::init(const ImageView &image, const Box &box)
     typicalColor_ = 1.0;
     lastConfidence_ = 1.0;
     outOfView_ = false;
+    edge_ = Edge{};
     framesSinceGood_ = 0;
     frameIndex_ = 0;
     distractor_ = Distractor();
@@ -146,6 +151,39 @@ bool Tracker::atBorder(const Box &b) const
         2, static_cast<int>(std::lround(params_.borderExit * std::min(b.width, b.height))));
     return b.x <= margin || b.y <= margin || b.x + b.width >= width_ - margin
         || b.y + b.height >= height_ - margin;
+}
+
+bool Tracker::leavesView(const Box &bounds)
+{
+    if (params_.borderExit <= 0.0)
+        return false;
+    // The side the box is held at (within a tenth of its depth, at least 2 px, of it: the
+    // search cannot follow further, and the box jitters by a pixel or two on the sliver left
+    // inside), the one its velocity points out of most when it is at two; -1 for none.
+    // Outward speeds per side:
+    const double outward[4] = {-velocityX_, velocityX_, -velocityY_, velocityY_};
+    const int mx = std::max(2, box_.width / 10), my = std::max(2, box_.height / 10);
+    const bool touches[4]
+        = {box_.x <= bounds.x + mx, box_.x + box_.width >= bounds.x + bounds.width - mx,
+            box_.y <= bounds.y + my, box_.y + box_.height >= bounds.y + bounds.height - my};
+    int side = -1;
+    for (int k = 0; k < 4; ++k)
+        if (touches[k] && (side < 0 || outward[k] > outward[side]))
+            side = k;
+    if (side < 0) {
+        edge_ = Edge{};
+        return false;
+    }
+    if (side != edge_.side) {
+        // Arrived: the speed it brought carries it on past the edge, where the box cannot go.
+        edge_ = Edge{side, outward[side], 0.0};
+    }
+    constexpr double kMinExitSpeed = 0.5; // pixels per frame; slower is standing at the edge
+    if (edge_.speed < kMinExitSpeed)
+        return false;
+    edge_.travel += edge_.speed;
+    const double depth = side < 2 ? box_.width : box_.height;
+    return edge_.travel >= kExitShare * depth;
 }
 
 void Tracker::markLost()
@@ -549,7 +587,7 @@ bool Tracker::decideWhileLost(const Cues &cues, const Box &bounds, TrackResult *
         const bool templateOn = params_.templateCue.enabled && filter_.initialized();
         if (!cuesAgree(*out, templateOn)) {
             mayRegain = false;
-        } else if (onDistractor(x, y) || (!outOfView_ && !withinReach(x, y))) {
+        } else if (onDistractor(x, y) || !withinReach(x, y)) {
             seeDistractor(x, y);
             mayRegain = false;
             out->outOfReach = true;
@@ -579,6 +617,17 @@ bool Tracker::decideWhileTracking(
     const Box bounds = image.bounds();
     centerX_ += cues.dx;
     centerY_ += cues.dy;
+    setBoxFromState(bounds);
+    if (leavesView(bounds)) {
+        state_ = TargetState::Lost;
+        out->event = TargetEvent::Lost;
+        out->leftView = true;
+        lostFrames_ = 1;
+        lowFrames_ = 0;
+        outOfView_ = true;
+        edge_ = Edge{};
+        return false;
+    }
     if (params_.lostThreshold > 0.0 && out->confidence < params_.lostThreshold) {
         setBoxFromState(bounds);
         if (++lowFrames_ >= params_.lostAfterFrames) {

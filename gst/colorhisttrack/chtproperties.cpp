@@ -138,7 +138,8 @@ std::vector<PropertyRow<Settings>> buildRows()
         doubleRow<Settings>("border-exit", "Border exit",
             "A target lost while its box lay within this share (0..1) of its shorter side of the "
             "frame's edge has left the view, and is regained only at the edge (not on a "
-            "look-alike inside the frame); 0 = regained anywhere",
+            "look-alike inside the frame); a box held at the edge is lost once the speed it "
+            "arrived with would have carried it wholly out; 0 = regained anywhere, no exit test",
             CHT_FIELD(params.borderExit), 0.0, 1.0),
         doubleRow<Settings>("motion-bound", "Motion bound",
             "How far a frame's move may differ from the one the target's velocity predicts, in "

@@ -310,6 +310,72 @@ TEST(Tracker, ATargetThatLeftThroughTheBorderComesBackThroughIt)
     }
 }
 
+// The exit test: a target walking out of the right edge at 3 px a frame, with losing by
+// confidence off (lost-threshold 0), so that only the exit test can lose it. The box is held
+// at the edge (within a tenth of its width, 4 px) from frame 22 (316 + 40 = 356); the speed it
+// arrived with carries its whole width past the edge in 14 frames (3 px on each of frames
+// 22-35: 42 >= 40), so it is lost as out of view at frame 35, when 5 of the target's 40
+// columns are left inside, and no box is shown after. Slower than 0.5 px a frame is standing
+// at the edge: no exit. With border-exit off there is no exit test. With the defaults the
+// confidence loses it first, and no box is shown once it is gone.
+TEST(Tracker, ATargetWalkingOutOfTheEdgeIsLostAsOutOfView)
+{
+    struct Case {
+        double vx, exit, lostThreshold;
+        int exitFrame; // -1: no exit test fires
+    };
+    for (const Case c : {Case{3.0, 0.25, 0.0, 35}, Case{0.4, 0.25, 0.0, -1},
+             Case{3.0, 0.0, 0.0, -1}, Case{3.0, 0.25, TrackerParams{}.lostThreshold, -2}}) {
+        synth::SequenceSpec s = synth::defaultScene(360, 288, 60, 1, 109);
+        synth::TargetSpec &t = s.targets[0];
+        t.width = 40;
+        t.height = 60;
+        t.x0 = c.vx > 1 ? 250 : 305;
+        t.y0 = 100;
+        t.vx = c.vx;
+        t.vy = 0;
+        t.bounce = false;
+        t.wobbleX = t.wobbleY = t.growthX = t.growthY = 0;
+        synth::SequenceGenerator gen(s);
+        TrackerParams p;
+        p.borderExit = c.exit;
+        p.lostThreshold = c.lostThreshold;
+        Tracker tr(p);
+        std::vector<std::uint8_t> rgb;
+        gen.render(0, rgb);
+        ASSERT_TRUE(tr.init(
+            ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), gen.truth(0, 0)));
+        int exitFrame = -1, shownAfter = 0, shownWhileGone = 0;
+        for (int n = 1; n < 60; ++n) {
+            gen.render(n, rgb);
+            TrackResult r;
+            ASSERT_TRUE(
+                tr.update(ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288), &r));
+            if (r.leftView) {
+                EXPECT_EQ(exitFrame, -1) << "one exit";
+                EXPECT_EQ(r.event, TargetEvent::Lost);
+                EXPECT_EQ(r.state, TargetState::Lost);
+                EXPECT_TRUE(r.outOfView);
+                exitFrame = n;
+            } else if (exitFrame >= 0 && r.state == TargetState::Tracking) {
+                ++shownAfter;
+            }
+            if (gen.truth(0, n).empty() && r.state == TargetState::Tracking)
+                ++shownWhileGone;
+        }
+        if (c.exitFrame >= -1) {
+            EXPECT_EQ(exitFrame, c.exitFrame) << "vx " << c.vx << ", border-exit " << c.exit;
+        }
+        if (c.exitFrame >= 0) {
+            EXPECT_EQ(gen.truth(0, c.exitFrame).width, 5);
+            EXPECT_EQ(shownAfter, 0);
+        }
+        if (c.exitFrame == -2) {
+            EXPECT_EQ(shownWhileGone, 0);
+        }
+    }
+}
+
 // Hidden while a look-alike passes (the benchmark's gen-hide): the target vanishes for frames
 // 40-59 and the look-alike crosses its place meanwhile. Without the reach the box jumps to the
 // look-alike when the target vanishes and follows it away; with motion-bound the far jump is

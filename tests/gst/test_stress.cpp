@@ -336,11 +336,13 @@ TEST(Stress, FlushingSeeksWhileSettingsChange)
     progress = 0;
     StressDeadline deadline(120);
     // videotestsrc is seekable to any frame; every flushing seek must be followed by the
-    // frame sought, with the targets and their ids kept (docs/lifecycle.md).
+    // frame sought, with the targets and their ids kept (docs/lifecycle.md). Nothing may lose
+    // them: not the confidence (lost-threshold=0), nor the exit test (border-exit=0; the
+    // second box, on the black background, drifts to the frame's edge).
     GstElement *pipeline
         = gst_parse_launch("videotestsrc pattern=ball num-buffers=100000 "
                            "! video/x-raw,format=I420,width=320,height=240,framerate=25/1 "
-                           "! colorhisttrack name=t lost-threshold=0 search-radius=8 "
+                           "! colorhisttrack name=t lost-threshold=0 border-exit=0 search-radius=8 "
                            "roi=\"140,100,40,40;20,20,30,30\" "
                            "! appsink name=sink sync=false max-buffers=2",
             nullptr);

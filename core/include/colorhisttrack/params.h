@@ -233,7 +233,10 @@ struct TrackerParams {
     // Leaving the view: a target lost while its last confident box lay within this share of its
     // shorter side of the frame's edge left through that edge; it is regained only by a window
     // that touches an edge the same way (an object comes back into view through the border, and
-    // a look-alike inside the frame does not take its id). 0 = off.
+    // a look-alike inside the frame does not take its id). It also turns on the exit test: a box
+    // held at the frame's edge is lost as out of view once the speed it arrived with would have
+    // carried it its whole depth past the edge (Tracker::leavesView), however sure the cues are.
+    // 0 = off.
     double borderExit = 0.25;
     // Reach (issue 19): how far, in the box's mean side sqrt(w * h), a frame's move may differ
     // from the move the target's velocity predicts. A farther choice is not followed (the frame

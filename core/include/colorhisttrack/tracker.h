@@ -75,6 +75,8 @@ struct TrackResult {
     // Lost after leaving through the frame's border (TrackerParams::borderExit): it is regained
     // only at the border.
     bool outOfView = false;
+    // This frame's exit test found the target gone through the frame's edge (event Lost).
+    bool leftView = false;
     // The cues' choice was refused as out of reach or on a distractor (TrackerParams::
     // motionBound): not followed while tracking, not regained while lost.
     bool outOfReach = false;
@@ -212,6 +214,10 @@ private:
     bool localSearchArea(Box *area, int *radius) const;
     // Whether `b` lies within borderExit of its shorter side of the frame's edge.
     bool atBorder(const Box &b) const;
+    // The exit test (borderExit > 0), on each tracked frame after the box is placed: true once
+    // a box held at the frame's edge, which arrived there moving out of it at speed u, has
+    // been there for as many frames as u needs to carry half the box past the edge.
+    bool leavesView(const Box &bounds);
     // Whether the colours agree with resizing the box by `factor` about its centre.
     bool colorAgreesWithScale(const ImageView &image, double factor);
 
@@ -256,6 +262,12 @@ private:
     double velocityX_ = 0.0, velocityY_ = 0.0;
     double lastConfidence_ = 1.0; // the last update's confidence
     bool outOfView_ = false; // lost after leaving through the border (borderExit)
+    struct Edge {
+        int side = -1; // the frame edge the box is held at: left, right, top, bottom; -1 none
+        double speed = 0.0; // its outward speed when it arrived, pixels per frame
+        double travel = 0.0; // how far that speed has carried it past the edge since
+    };
+    Edge edge_;
     // Reach (motionBound): the smoothed length of the frames' moves (an erratic target's
     // velocity averages out, its step length does not), the velocity's length and the step's
     // at the last confident frame, the frames since it, and a look-alike seen out of reach while
