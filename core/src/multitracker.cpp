@@ -10,6 +10,21 @@
 namespace cht
 {
 
+const char *lostReasonName(LostReason reason)
+{
+    switch (reason) {
+    case LostReason::LowConfidence:
+        return "low-confidence";
+    case LostReason::LeftView:
+        return "left-view";
+    case LostReason::Excluded:
+        return "excluded";
+    case LostReason::None:
+        break;
+    }
+    return "";
+}
+
 const char *dropReasonName(DropReason reason)
 {
     switch (reason) {
@@ -184,6 +199,8 @@ void MultiTracker::track(Target &t, const ImageView &image, TargetReport &r) con
     r.merit = result.merit;
     r.state = result.state;
     r.event = result.event;
+    if (r.event == TargetEvent::Lost)
+        r.lostReason = result.outOfView ? LostReason::LeftView : LostReason::LowConfidence;
     r.lostFrames = result.lostFrames;
     const int maxLost = params_.maxLostFrames;
     if (result.state == TargetState::Lost && maxLost > 0 && result.lostFrames > maxLost) {
@@ -246,6 +263,7 @@ void MultiTracker::exclude(std::vector<TargetReport> &reports, const std::vector
         t.tracker.markLost();
         TargetReport &r = reports[i];
         r.event = r.event == TargetEvent::Reacquired ? TargetEvent::None : TargetEvent::Lost;
+        r.lostReason = r.event == TargetEvent::Lost ? LostReason::Excluded : LostReason::None;
         r.state = TargetState::Lost;
         r.box = t.tracker.box();
         r.lostFrames = t.tracker.lostFrames();

@@ -64,6 +64,8 @@ GstMessage *eventMessage(
     GstStructure *s = boxStructure(name, r, times);
     if (r.event == cht::TargetEvent::Dropped)
         gst_structure_set(s, "reason", G_TYPE_STRING, cht::dropReasonName(r.dropReason), nullptr);
+    if (r.event == cht::TargetEvent::Lost)
+        gst_structure_set(s, "reason", G_TYPE_STRING, cht::lostReasonName(r.lostReason), nullptr);
     setTimes(s, times);
     return gst_message_new_element(source, s);
 }

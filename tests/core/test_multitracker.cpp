@@ -313,6 +313,8 @@ TEST(MultiTracker, ExclusionLosesTheTargetThatTakesAnothersPlace)
         } else {
             EXPECT_EQ(reports[1].state, TargetState::Lost);
             EXPECT_EQ(reports[1].event, TargetEvent::Lost);
+            EXPECT_EQ(reports[1].lostReason, LostReason::Excluded);
+            EXPECT_STREQ(lostReasonName(reports[1].lostReason), "excluded");
             EXPECT_EQ(reports[1].box, (Box{100, 40, 12, 12})); // where it was last seen
             EXPECT_EQ(mt.find(2)->state(), TargetState::Lost);
             // It stays lost while only the first square is there (its regain would be on

@@ -595,8 +595,10 @@ TEST(ColorHistTrack, OccludedTargetIsLostAndReacquired)
         gst_buffer_unref(out);
         for (GstMessage *m : bus.drain()) {
             const GstStructure *s = gst_message_get_structure(m);
-            if (s && gst_structure_has_name(s, "target-lost"))
+            if (s && gst_structure_has_name(s, "target-lost")) {
                 lostAt = n;
+                EXPECT_STREQ(gst_structure_get_string(s, "reason"), "low-confidence");
+            }
             if (s && gst_structure_has_name(s, "target-reacquired"))
                 backAt = n;
             gst_message_unref(m);
@@ -617,6 +619,49 @@ TEST(ColorHistTrack, OccludedTargetIsLostAndReacquired)
     EXPECT_LT(lostAt, 26);
     EXPECT_GE(backAt, 40);
     EXPECT_LT(backAt, 45);
+    gst_object_unref(t);
+    gst_harness_teardown(h);
+}
+
+// A target that walks out of the right edge is lost with reason "left-view", once, and has no
+// ROI meta from then on.
+TEST(ColorHistTrack, ATargetThatWalksOutIsLostWithReasonLeftView)
+{
+    cht::synth::SequenceSpec spec = cht::synth::defaultScene(320, 240, 60, 1, 6);
+    cht::synth::TargetSpec &g = spec.targets[0];
+    g.width = 30;
+    g.height = 50;
+    g.x0 = 220;
+    g.y0 = 90;
+    g.vx = 3;
+    g.vy = 0;
+    g.wobbleX = g.wobbleY = g.growthX = g.growthY = 0;
+    g.bounce = false;
+    cht::synth::SequenceGenerator gen(spec);
+    const std::string launch
+        = "colorhisttrack name=t roi=\"" + cht::formatBoxList({gen.truth(0, 0)}) + "\"";
+    GstHarness *h = makeHarness(launch.c_str(), PixelFormat::RGB);
+    GstElement *t = trackerOf(h);
+    BusWatch bus(t);
+    int lost = 0, roisWhileGone = 0;
+    std::string reason;
+    for (int n = 0; n < 60; ++n) {
+        GstBuffer *out = gst_harness_push_and_pull(h, frameBuffer(gen, n, PixelFormat::RGB));
+        if (gen.truth(0, n).empty())
+            roisWhileGone += static_cast<int>(roisOf(out).size());
+        gst_buffer_unref(out);
+        for (GstMessage *m : bus.drain()) {
+            const GstStructure *s = gst_message_get_structure(m);
+            if (s && gst_structure_has_name(s, "target-lost")) {
+                ++lost;
+                reason = gst_structure_get_string(s, "reason");
+            }
+            gst_message_unref(m);
+        }
+    }
+    EXPECT_EQ(lost, 1);
+    EXPECT_EQ(reason, "left-view");
+    EXPECT_EQ(roisWhileGone, 0);
     gst_object_unref(t);
     gst_harness_teardown(h);
 }

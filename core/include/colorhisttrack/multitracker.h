@@ -24,6 +24,16 @@ enum class DropReason {
 // "lost-too-long", "outside-frame" ("" for None): the reason's name in messages.
 const char *dropReasonName(DropReason reason);
 
+// Why a target was lost (TargetEvent::Lost).
+enum class LostReason {
+    None,
+    LowConfidence, // its confidence stayed under TrackerParams::lostThreshold (hidden, changed)
+    LeftView, // it left through the frame's edge (TrackerParams::borderExit, the exit test)
+    Excluded, // another target more confident holds its place (TrackerParams::exclusionIou)
+};
+// "low-confidence", "left-view", "excluded" ("" for None): the reason's name in messages.
+const char *lostReasonName(LostReason reason);
+
 // One target's outcome in one frame. Every change of a target's life (lost, reacquired,
 // dropped) comes as `event`; a dropped target is reported once and is gone afterwards.
 struct TargetReport {
@@ -35,6 +45,7 @@ struct TargetReport {
     TargetState state = TargetState::Tracking;
     TargetEvent event = TargetEvent::None;
     DropReason dropReason = DropReason::None; // with event == TargetEvent::Dropped
+    LostReason lostReason = LostReason::None; // with event == TargetEvent::Lost
     bool ok = true; // false: this target's update failed (see error); the others went on
     std::string error; // why it failed, or why it was dropped
     // The time budget ran out before this target's turn: it was not searched this frame and
