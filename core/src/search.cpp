@@ -131,6 +131,11 @@ public:
         slide(map_.ptr(xOut, y), map_.ptr(xIn, y), height, map_.stride());
     }
 
+    // One step of two windows at once (each its own histogram), pixel by pixel in one loop:
+    // the two windows' updates do not depend on each other, so the processor overlaps them.
+    // Both move the same way; the result is that of stepping each alone.
+    friend void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir);
+
 private:
     void add(std::uint16_t i)
     {
@@ -154,6 +159,51 @@ private:
     int x_ = 0, y_ = 0, width_ = 0, height_ = 0; // the window, once placed
     bool placed_ = false;
 };
+
+void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
+{
+    // The lines that leave and enter each window (as stepX and stepY compute them).
+    const std::uint16_t *ao, *ai, *bo, *bi;
+    int count, step;
+    if (alongX) {
+        const int aOut = dir > 0 ? a.x_ : a.x_ + a.width_ - 1,
+                  aIn = dir > 0 ? a.x_ + a.width_ : a.x_ - 1;
+        const int bOut = dir > 0 ? b.x_ : b.x_ + b.width_ - 1,
+                  bIn = dir > 0 ? b.x_ + b.width_ : b.x_ - 1;
+        ao = a.map_.ptr(aOut, a.y_);
+        ai = a.map_.ptr(aIn, a.y_);
+        bo = b.map_.ptr(bOut, b.y_);
+        bi = b.map_.ptr(bIn, b.y_);
+        count = a.height_;
+        step = a.map_.stride();
+        a.x_ += dir;
+        b.x_ += dir;
+    } else {
+        const int aOut = dir > 0 ? a.y_ : a.y_ + a.height_ - 1,
+                  aIn = dir > 0 ? a.y_ + a.height_ : a.y_ - 1;
+        const int bOut = dir > 0 ? b.y_ : b.y_ + b.height_ - 1,
+                  bIn = dir > 0 ? b.y_ + b.height_ : b.y_ - 1;
+        ao = a.map_.ptr(a.x_, aOut);
+        ai = a.map_.ptr(a.x_, aIn);
+        bo = b.map_.ptr(b.x_, bOut);
+        bi = b.map_.ptr(b.x_, bIn);
+        count = a.width_;
+        step = 1;
+        a.y_ += dir;
+        b.y_ += dir;
+    }
+    for (int i = 0; i < count; ++i, ao += step, ai += step, bo += step, bi += step) {
+        const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
+        if (o != n) {
+            a.remove(o);
+            a.add(n);
+        }
+        if (p != q) {
+            b.remove(p);
+            b.add(q);
+        }
+    }
+}
 
 } // namespace
 
@@ -254,6 +304,71 @@ bool serpentineScan(const IndexMap &map, const Box &box, const DisplacementRange
     return true;
 }
 
+// The serpentine of serpentineScan over `range`, split in two parts along its outer axis that
+// are scanned side by side (stepBoth): the first part's window (the outer lines [0, first)) and
+// the second's ([first, lines)) make the same moves, the first making one more line when the
+// count is odd. Visits every displacement of `range` once with its merit (in another order than
+// serpentineScan; the merits are the same).
+template <class Visit>
+bool pairedSerpentineScan(const IndexMap &map, const Box &box, const DisplacementRange &range,
+    const Histogram &target, const std::vector<std::int64_t> &weights, Visit visit)
+{
+    if (range.empty() || box.empty())
+        return false;
+    const bool innerIsX = box.height <= box.width;
+    const int lines = innerIsX ? range.dyMax - range.dyMin + 1 : range.dxMax - range.dxMin + 1;
+    if (lines < 4)
+        return serpentineScan(map, box, range, target, weights, visit);
+    const int second = lines / 2, first = lines - second; // first >= second
+    SlidingMerit a(map, target, weights), b(map, target, weights);
+    int dx = range.dxMin, dy = range.dyMin; // the first window's displacement
+    const int odx = innerIsX ? 0 : first, ody = innerIsX ? first : 0; // the second's, beyond it
+    a.place(box.x + dx, box.y + dy, box.width, box.height);
+    b.place(box.x + dx + odx, box.y + dy + ody, box.width, box.height);
+    auto visitBoth = [&] {
+        visit(dx, dy, a.value());
+        visit(dx + odx, dy + ody, b.value());
+    };
+    visitBoth();
+    const int innerMin = innerIsX ? range.dxMin : range.dyMin;
+    const int innerMax = innerIsX ? range.dxMax : range.dyMax;
+    int &inner = innerIsX ? dx : dy;
+    int &outer = innerIsX ? dy : dx;
+    auto stepAlone = [&](SlidingMerit &w, bool alongX, int dir) {
+        if (alongX)
+            w.stepX(dir);
+        else
+            w.stepY(dir);
+    };
+    int dir = 1;
+    for (int line = 0;; ++line) {
+        while (dir > 0 ? inner < innerMax : inner > innerMin) {
+            stepBoth(a, b, innerIsX, dir);
+            inner += dir;
+            visitBoth();
+        }
+        if (line + 1 == first)
+            return true; // first == second: both parts done
+        dir = -dir;
+        if (line + 1 < second) {
+            stepBoth(a, b, !innerIsX, 1);
+            ++outer;
+            visitBoth();
+            continue;
+        }
+        // The first part's extra line, its window alone.
+        stepAlone(a, !innerIsX, 1);
+        ++outer;
+        visit(dx, dy, a.value());
+        while (dir > 0 ? inner < innerMax : inner > innerMin) {
+            stepAlone(a, innerIsX, dir);
+            inner += dir;
+            visit(dx, dy, a.value());
+        }
+        return true;
+    }
+}
+
 } // namespace
 
 SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, const Box &bounds,
@@ -262,7 +377,9 @@ SearchResult exhaustiveSearch(const IndexMap &map, const Box &box, int radius, c
     SearchResult best;
     best.box = box;
     bool first = true;
-    const bool any = serpentineScan(map, box, displacementRange(box, radius, bounds), target,
+    // Every displacement is visited once; the tie-break is a total order, so the choice does not
+    // depend on the order of the visits.
+    const bool any = pairedSerpentineScan(map, box, displacementRange(box, radius, bounds), target,
         weights, [&](int dx, int dy, std::int64_t value) {
             if (first || beatsBest(value, dx, dy, best.merit, best.dx, best.dy)) {
                 best.merit = value;
@@ -295,7 +412,7 @@ void exhaustiveMeritMap(const IndexMap &map, const Box &box, int radius, const B
     }
     out->values.resize(static_cast<std::size_t>(out->columns()) * out->rows());
     auto scan = [&](const DisplacementRange &part) {
-        serpentineScan(map, box, part, target, weights,
+        pairedSerpentineScan(map, box, part, target, weights,
             [&](int dx, int dy, std::int64_t value) { out->at(dx, dy) = value; });
     };
     // Split into bands of rows across the pool: each band starts its own window (one box of
