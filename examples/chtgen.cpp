@@ -40,7 +40,8 @@ void usage()
         "  --scene NAME       one paper-like scene: DIR/<Scene>_<target>/img/000001.jpg ...,\n"
         "                     groundtruth_rect.txt (1-based x,y,w,h; NaN,NaN,NaN,NaN where the\n"
         "                     target is hidden) and meta.json; a multi-target scene goes to\n"
-        "                     DIR/<Scene>/ with groundtruth_rect.N.txt per target\n"
+        "                     DIR/<Scene>/ with groundtruth_rect.N.txt per target and\n"
+        "                     gt.txt (MOTChallenge, for chtbench --mot)\n"
         "  --scenes-all DIR   every scene into DIR\n"
         "  --frames N         only the first N frames (default: the scene's length)\n"
         "  --still F FILE     write frame F (1-based) at half size with the boxes drawn (alone,\n"
@@ -145,6 +146,7 @@ bool writeScene(const cht::synth::Scene &scene, const fs::path &dir, int maxFram
     std::vector<std::string> truth(static_cast<std::size_t>(targets));
     std::vector<std::vector<int>> hidden(static_cast<std::size_t>(targets));
     std::vector<cht::Box> first(static_cast<std::size_t>(targets));
+    std::string mot; // a multi-target scene's MOTChallenge gt.txt: frame,id,x,y,w,h,1,-1,-1,-1
     const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, 90};
     std::vector<std::uint8_t> rgb;
     for (int n = 0; n < frames; ++n) {
@@ -179,6 +181,10 @@ bool writeScene(const cht::synth::Scene &scene, const fs::path &dir, int maxFram
                 hidden[static_cast<std::size_t>(t)].push_back(n + 1);
             if (n == 0)
                 first[static_cast<std::size_t>(t)] = b;
+            if (!b.empty())
+                mot += std::to_string(n + 1) + "," + std::to_string(t + 1) + ","
+                    + std::to_string(b.x + 1) + "," + std::to_string(b.y + 1) + ","
+                    + std::to_string(b.width) + "," + std::to_string(b.height) + ",1,-1,-1,-1\n";
         }
         if (n + 1 == stillFrame && !writeStill(img, boxes, stillFile))
             return false;
@@ -225,6 +231,10 @@ bool writeScene(const cht::synth::Scene &scene, const fs::path &dir, int maxFram
                     return false;
             }
             m += "  ]\n}\n";
+            // The same boxes as MOTChallenge ground truth, so that `chtbench --mot` scores the
+            // scene's identities (ids are the targets' numbers).
+            if (!writeText(folders[f] / "gt.txt", mot))
+                return false;
         } else {
             const cht::synth::SceneTargetInfo &t = info.targets[f];
             m += "  \"target\": " + jsonString(t.name) + ",\n";

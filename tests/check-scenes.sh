@@ -58,6 +58,16 @@ for n in $(seq 1 20); do
   [ "$(grep -c . "$work/d/DenseCrowd/groundtruth_rect.$n.txt")" = 2 ] || fail "DenseCrowd target $n"
 done
 [ ! -e "$work/d/DenseCrowd/groundtruth_rect.21.txt" ] || fail "more than 20 DenseCrowd targets"
+# ... and the same boxes as MOTChallenge gt.txt (frame,id,x,y,w,h,1,-1,-1,-1) for chtbench --mot:
+# every target's line of each frame, equal to its groundtruth_rect.N.txt line.
+gtm="$work/d/DenseCrowd/gt.txt"
+[ "$(grep -c . "$gtm")" = 40 ] || fail "DenseCrowd gt.txt: not 20 targets x 2 frames"
+for n in $(seq 1 20); do
+  for f in 1 2; do
+    want="$f,$n,$(sed -n "${f}p" "$work/d/DenseCrowd/groundtruth_rect.$n.txt"),1,-1,-1,-1"
+    grep -qx "$want" "$gtm" || fail "DenseCrowd gt.txt lacks \"$want\""
+  done
+done
 
 # Bad input: a clear message, exit status 2 (usage) or 1 (cannot write), nothing half-done.
 expect() {
