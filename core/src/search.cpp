@@ -89,46 +89,43 @@ public:
     }
     int x() const { return x_; }
     int y() const { return y_; }
-    // One pixel right (dir = 1) or left (-1): a column out, a column in.
-    void stepX(int dir)
+    // The line that leaves and the line that enters on one step along x (a column: one pixel
+    // right, dir = 1, or left, -1) or y (a row: down or up), pixel by pixel `step` apart; the
+    // window moves.
+    struct Line {
+        const std::uint16_t *out, *in;
+        int count, step;
+    };
+    Line advance(bool alongX, int dir)
     {
-        if (dir > 0)
-            slideColumns(x_, x_ + width_, y_, height_);
-        else
-            slideColumns(x_ + width_ - 1, x_ - 1, y_, height_);
-        x_ += dir;
+        Line l;
+        if (alongX) {
+            l = Line{map_.ptr(dir > 0 ? x_ : x_ + width_ - 1, y_),
+                map_.ptr(dir > 0 ? x_ + width_ : x_ - 1, y_), height_, map_.stride()};
+            x_ += dir;
+        } else {
+            l = Line{map_.ptr(x_, dir > 0 ? y_ : y_ + height_ - 1),
+                map_.ptr(x_, dir > 0 ? y_ + height_ : y_ - 1), width_, 1};
+            y_ += dir;
+        }
+        return l;
     }
-    // One pixel down (dir = 1) or up (-1): a row out, a row in.
-    void stepY(int dir)
-    {
-        if (dir > 0)
-            slideRows(x_, y_, y_ + height_, width_);
-        else
-            slideRows(x_, y_ + height_ - 1, y_ - 1, width_);
-        y_ += dir;
-    }
+    void stepX(int dir) { slide(advance(true, dir)); }
+    void stepY(int dir) { slide(advance(false, dir)); }
 
-    // One step of the window: the line at `out` leaves and the line at `in` enters, pixel by
-    // pixel (`step` apart: 1 for rows, the map's stride for columns). Where both lines hold the
-    // same colour the histogram does not change, so the pair is skipped; the merit after the
-    // step equals that of removing and adding every pixel.
-    void slide(const std::uint16_t *out, const std::uint16_t *in, int count, int step)
+    // One step of the window: the line `out` leaves and the line `in` enters. Where both lines
+    // hold the same colour the histogram does not change, so the pair is skipped; the merit
+    // after the step equals that of removing and adding every pixel.
+    void slide(const Line &l)
     {
-        for (int i = 0; i < count; ++i, out += step, in += step) {
+        const std::uint16_t *out = l.out, *in = l.in;
+        for (int i = 0; i < l.count; ++i, out += l.step, in += l.step) {
             const std::uint16_t o = *out, n = *in;
             if (o != n) {
                 remove(o);
                 add(n);
             }
         }
-    }
-    void slideRows(int x, int yOut, int yIn, int width)
-    {
-        slide(map_.ptr(x, yOut), map_.ptr(x, yIn), width, 1);
-    }
-    void slideColumns(int xOut, int xIn, int y, int height)
-    {
-        slide(map_.ptr(xOut, y), map_.ptr(xIn, y), height, map_.stride());
     }
 
     // One step of two windows at once (each its own histogram), pixel by pixel in one loop:
@@ -162,37 +159,10 @@ private:
 
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
-    // The lines that leave and enter each window (as stepX and stepY compute them).
-    const std::uint16_t *ao, *ai, *bo, *bi;
-    int count, step;
-    if (alongX) {
-        const int aOut = dir > 0 ? a.x_ : a.x_ + a.width_ - 1,
-                  aIn = dir > 0 ? a.x_ + a.width_ : a.x_ - 1;
-        const int bOut = dir > 0 ? b.x_ : b.x_ + b.width_ - 1,
-                  bIn = dir > 0 ? b.x_ + b.width_ : b.x_ - 1;
-        ao = a.map_.ptr(aOut, a.y_);
-        ai = a.map_.ptr(aIn, a.y_);
-        bo = b.map_.ptr(bOut, b.y_);
-        bi = b.map_.ptr(bIn, b.y_);
-        count = a.height_;
-        step = a.map_.stride();
-        a.x_ += dir;
-        b.x_ += dir;
-    } else {
-        const int aOut = dir > 0 ? a.y_ : a.y_ + a.height_ - 1,
-                  aIn = dir > 0 ? a.y_ + a.height_ : a.y_ - 1;
-        const int bOut = dir > 0 ? b.y_ : b.y_ + b.height_ - 1,
-                  bIn = dir > 0 ? b.y_ + b.height_ : b.y_ - 1;
-        ao = a.map_.ptr(a.x_, aOut);
-        ai = a.map_.ptr(a.x_, aIn);
-        bo = b.map_.ptr(b.x_, bOut);
-        bi = b.map_.ptr(b.x_, bIn);
-        count = a.width_;
-        step = 1;
-        a.y_ += dir;
-        b.y_ += dir;
-    }
-    for (int i = 0; i < count; ++i, ao += step, ai += step, bo += step, bi += step) {
+    // The two windows have the same size, so their lines have the same length and spacing.
+    const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
+    const std::uint16_t *ao = la.out, *ai = la.in, *bo = lb.out, *bi = lb.in;
+    for (int i = 0; i < la.count; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
         const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
         if (o != n) {
             a.remove(o);
