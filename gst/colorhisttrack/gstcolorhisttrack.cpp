@@ -32,9 +32,13 @@
  * A target that stays unlike its model is lost: it gets no ROI meta, its model is frozen,
  * a bounded coarse search looks for it, and `target-lost` / `target-reacquired` messages mark the
  * changes; it comes back under the same id, or is dropped after `max-lost-frames` with
- * `target-dropped` (docs/lifecycle.md). A target lost at the frame's edge has left the view and
- * is regained only at the edge (`border-exit`); of two targets whose boxes come to overlap by
- * `exclusion-iou` the less confident is lost (`target-lost`) until it is found apart.
+ * `target-dropped` (docs/lifecycle.md). A target lost at the frame's edge, or whose box is held
+ * at the edge until the speed it came with would have carried it out, has left the view and is
+ * regained only at the edge (`border-exit`); of two targets whose boxes come to overlap by
+ * `exclusion-iou` the less confident is lost until it is found apart. `target-lost` says why in
+ * `reason`: `low-confidence`, `left-view` or `excluded`. A lost target is regained only within
+ * reach of where it can be, never on a look-alike seen elsewhere while it was missing
+ * (`motion-bound`).
  *
  * Live sources: when upstream answers the latency query as live, the element turns on
  * basetransform's QoS at the first buffer, so that frames the sink reports as too late are
