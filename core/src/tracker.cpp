@@ -629,7 +629,6 @@ bool Tracker::decideWhileTracking(
         return false;
     }
     if (params_.lostThreshold > 0.0 && out->confidence < params_.lostThreshold) {
-        setBoxFromState(bounds);
         if (++lowFrames_ >= params_.lostAfterFrames) {
             state_ = TargetState::Lost;
             out->event = TargetEvent::Lost;
