@@ -89,6 +89,25 @@ public:
     }
     int x() const { return x_; }
     int y() const { return y_; }
+    // Moves the placed window to (x, y): slid one line at a time (the columns, then the rows)
+    // or built again, whichever touches fewer pixels. Returns the pixel updates counted for
+    // the move (a rebuild counts the window's area).
+    long long moveTo(int x, int y)
+    {
+        const long long area = static_cast<long long>(width_) * height_;
+        const long long slideCost = 2LL
+            * (std::abs(x - x_) * static_cast<long long>(height_)
+                + std::abs(y - y_) * static_cast<long long>(width_));
+        if (slideCost >= area) {
+            place(x, y, width_, height_);
+            return area;
+        }
+        while (x_ != x)
+            stepX(x > x_ ? 1 : -1);
+        while (y_ != y)
+            stepY(y > y_ ? 1 : -1);
+        return slideCost;
+    }
     // The line that leaves and the line that enters on one step along x (a column: one pixel
     // right, dir = 1, or left, -1) or y (a row: down or up), pixel by pixel `step` apart; the
     // window moves.
@@ -128,9 +147,9 @@ public:
         }
     }
 
-    // One step of two windows at once (each its own histogram), pixel by pixel in one loop:
-    // the two windows' updates do not depend on each other, so the processor overlaps them.
-    // Both move the same way; the result is that of stepping each alone.
+    // One step of two windows at once (each its own histogram, any sizes), pixel by pixel in
+    // one loop: the two windows' updates do not depend on each other, so the processor
+    // overlaps them. Both move the same way; the result is that of stepping each alone.
     friend void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir);
 
 private:
@@ -159,10 +178,12 @@ private:
 
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
-    // The two windows have the same size, so their lines have the same length and spacing.
+    // The lines are `step` apart in both windows; where one window's line is longer, its tail
+    // is moved alone.
     const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
+    const int both = std::min(la.count, lb.count);
     const std::uint16_t *ao = la.out, *ai = la.in, *bo = lb.out, *bi = lb.in;
-    for (int i = 0; i < la.count; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
+    for (int i = 0; i < both; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
         const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
         if (o != n) {
             a.remove(o);
@@ -173,6 +194,17 @@ void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
             b.add(q);
         }
     }
+    a.slide(SlidingMerit::Line{ao, ai, la.count - both, la.step});
+    b.slide(SlidingMerit::Line{bo, bi, lb.count - both, lb.step});
+}
+
+// Moves two placed windows by the same offset (dx, dy), line by line side by side.
+void moveBoth(SlidingMerit &a, SlidingMerit &b, int dx, int dy)
+{
+    for (; dx != 0; dx -= dx > 0 ? 1 : -1)
+        stepBoth(a, b, true, dx > 0 ? 1 : -1);
+    for (; dy != 0; dy -= dy > 0 ? 1 : -1)
+        stepBoth(a, b, false, dy > 0 ? 1 : -1);
 }
 
 } // namespace
@@ -187,23 +219,13 @@ std::vector<std::int64_t> evaluateWindows(const IndexMap &map, int width, int he
     SlidingMerit sliding(map, target, weights);
     const long long area = static_cast<long long>(width) * height;
     long long updates = 0;
-    bool placed = false;
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const WindowPosition p = positions[i];
-        const long long slideCost = 2LL
-            * (std::abs(p.x - sliding.x()) * static_cast<long long>(height)
-                + std::abs(p.y - sliding.y()) * static_cast<long long>(width));
-        if (!placed || slideCost >= area) {
+        if (i == 0) {
             sliding.place(p.x, p.y, width, height);
             updates += area;
-            placed = true;
         } else {
-            // Horizontal steps then vertical steps, one line in and one out each.
-            while (sliding.x() != p.x)
-                sliding.stepX(p.x > sliding.x() ? 1 : -1);
-            while (sliding.y() != p.y)
-                sliding.stepY(p.y > sliding.y() ? 1 : -1);
-            updates += slideCost;
+            updates += sliding.moveTo(p.x, p.y);
         }
         merits[i] = sliding.value();
     }
@@ -217,20 +239,16 @@ std::vector<std::int64_t> evaluateWindows(const IndexMap &map, int width, int he
 namespace
 {
 
-// Visits every displacement of `range` once, in serpentine order, with the window's histogram
-// updated one line in and one line out per step (section 4), and calls visit(dx, dy, merit) for
-// each. Returns false (visiting nothing) for an empty range.
+// Visits every displacement of the non-empty `range` once, in serpentine order, with the
+// window's histogram updated one line in and one line out per step (section 4), and calls
+// visit(dx, dy, merit) for each. `sliding` must hold the window of `box` moved by (range.dxMin,
+// range.dyMin).
 template <class Visit>
-bool serpentineScan(const IndexMap &map, const Box &box, const DisplacementRange &range,
-    const Histogram &target, const std::vector<std::int64_t> &weights, Visit visit)
+void serpentineWith(
+    SlidingMerit &sliding, const Box &box, const DisplacementRange &range, Visit visit)
 {
-    if (range.empty() || box.empty())
-        return false;
-
-    SlidingMerit sliding(map, target, weights);
     int dx = range.dxMin;
     int dy = range.dyMin;
-    sliding.place(box.x + dx, box.y + dy, box.width, box.height);
     visit(dx, dy, sliding.value());
 
     auto stepX = [&](int dir) {
@@ -271,6 +289,19 @@ bool serpentineScan(const IndexMap &map, const Box &box, const DisplacementRange
             dir = -dir;
         }
     }
+}
+
+// serpentineWith with a window of its own. Returns false (visiting nothing) for an empty range.
+template <class Visit>
+bool serpentineScan(const IndexMap &map, const Box &box, const DisplacementRange &range,
+    const Histogram &target, const std::vector<std::int64_t> &weights, Visit visit)
+{
+    if (range.empty() || box.empty())
+        return false;
+
+    SlidingMerit sliding(map, target, weights);
+    sliding.place(box.x + range.dxMin, box.y + range.dyMin, box.width, box.height);
+    serpentineWith(sliding, box, range, visit);
     return true;
 }
 
@@ -378,9 +409,11 @@ void exhaustiveMeritMap(const IndexMap &map, const Box &box, int radius, const B
     out->range = displacementRange(box, radius, bounds);
     if (out->range.empty() || box.empty()) {
         out->values.clear();
+        out->known.clear();
         return;
     }
     out->values.resize(static_cast<std::size_t>(out->columns()) * out->rows());
+    out->known.clear();
     auto scan = [&](const DisplacementRange &part) {
         pairedSerpentineScan(map, box, part, target, weights,
             [&](int dx, int dy, std::int64_t value) { out->at(dx, dy) = value; });
@@ -401,16 +434,71 @@ void exhaustiveMeritMap(const IndexMap &map, const Box &box, int radius, const B
     });
 }
 
+namespace
+{
+
+// The fused score of one displacement (chooseFused's).
+double fusedScore(bool fused, double weight, double t, std::int64_t merit, double selfMerit)
+{
+    const double c = merit / selfMerit;
+    return fused ? weight * t + (1.0 - weight) * c : c;
+}
+
+// Keeps the better of best and the displacement (dx, dy): the larger score, then beatsBest's
+// order. A total order, so the winner does not depend on the order of the visits.
+void consider(
+    FusedChoice *best, bool *first, int dx, int dy, std::int64_t merit, double t, double score)
+{
+    if (*first || score > best->score
+        || (score == best->score && beatsBest(0, dx, dy, 0, best->dx, best->dy))) {
+        *first = false;
+        *best = FusedChoice{dx, dy, merit, t, score};
+    }
+}
+
+std::int64_t floorOf(bool fused, double colorFloor, std::int64_t top)
+{
+    return fused && colorFloor > 0.0
+        ? static_cast<std::int64_t>(std::ceil(colorFloor * static_cast<double>(top)))
+        : 0;
+}
+
+// The mean of merit / selfMerit over the block origins, row by row (every merit there must be
+// known).
+double latticeMean(const MeritMap &m, int block, double selfMerit)
+{
+    int bw = 0, bh = 0;
+    const std::vector<int> xs = blockOrigins(m.range.dxMin, m.range.dxMax, block, &bw);
+    const std::vector<int> ys = blockOrigins(m.range.dyMin, m.range.dyMax, block, &bh);
+    double sum = 0;
+    for (int y : ys)
+        for (int x : xs)
+            sum += m.at(x, y) / selfMerit;
+    return sum / static_cast<double>(xs.size() * ys.size());
+}
+
+// The adaptive weight from the colour's peak and mean and the template's map.
+double clarityWeight(double weight, double cMax, double cMean, const std::vector<float> &templ)
+{
+    double tMax = -1e300, tSum = 0;
+    for (float t : templ) {
+        tMax = std::max(tMax, static_cast<double>(t));
+        tSum += t;
+    }
+    const double pc = std::max(cMax - cMean, 0.0);
+    const double pt = std::max(tMax - tSum / static_cast<double>(templ.size()), 0.0);
+    return pc + pt > 0 ? weight * pt / (weight * pt + (1.0 - weight) * pc) : weight;
+}
+
+} // namespace
+
 FusedChoice chooseFused(const MeritMap &merits, const std::vector<float> &templ, double weight,
     double selfMerit, double colorFloor)
 {
     const DisplacementRange &r = merits.range;
     const bool fused = !templ.empty();
-    std::int64_t floor = 0;
-    if (fused && colorFloor > 0.0) {
-        const std::int64_t top = *std::max_element(merits.values.begin(), merits.values.end());
-        floor = static_cast<std::int64_t>(std::ceil(colorFloor * static_cast<double>(top)));
-    }
+    const std::int64_t floor
+        = floorOf(fused, colorFloor, *std::max_element(merits.values.begin(), merits.values.end()));
     FusedChoice best;
     bool first = true;
     std::size_t i = 0;
@@ -420,15 +508,201 @@ FusedChoice chooseFused(const MeritMap &merits, const std::vector<float> &templ,
             if (merit < floor)
                 continue;
             const double t = fused ? templ[i] : 0.0;
-            const double c = merit / selfMerit;
-            const double score = fused ? weight * t + (1.0 - weight) * c : c;
-            if (first || score > best.score
-                || (score == best.score && beatsBest(0, dx, dy, 0, best.dx, best.dy))) {
-                first = false;
-                best = FusedChoice{dx, dy, merit, t, score};
-            }
+            consider(
+                &best, &first, dx, dy, merit, t, fusedScore(fused, weight, t, merit, selfMerit));
         }
     return best;
+}
+
+std::vector<int> blockOrigins(int lo, int hi, int block, int *size)
+{
+    std::vector<int> origins;
+    const int len = hi - lo + 1;
+    if (len <= 0) {
+        *size = 0;
+        return origins;
+    }
+    const int b = std::clamp(block, 1, len);
+    *size = b;
+    const int n = (len + b - 1) / b;
+    for (int k = 0; k + 1 < n; ++k)
+        origins.push_back(lo + k * b);
+    origins.push_back(hi - b + 1);
+    return origins;
+}
+
+FusedResult fuseFull(const MeritMap &merits, const Fusion &fusion)
+{
+    FusedResult out;
+    out.weight = fusion.weight;
+    const bool fused = fusion.templ && !fusion.templ->empty();
+    if (fused && fusion.adaptive) {
+        const std::int64_t top = *std::max_element(merits.values.begin(), merits.values.end());
+        out.weight = clarityWeight(fusion.weight, top / fusion.selfMerit,
+            latticeMean(merits, fusion.block, fusion.selfMerit), *fusion.templ);
+    }
+    static const std::vector<float> colorOnly;
+    out.choice = chooseFused(
+        merits, fused ? *fusion.templ : colorOnly, out.weight, fusion.selfMerit, fusion.colorFloor);
+    return out;
+}
+
+FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Box &bounds,
+    const Histogram &target, const std::vector<std::int64_t> &weights, const Fusion &fusion,
+    MeritMap *partial, PruneStats *stats, ThreadPool *pool)
+{
+    MeritMap &pm = *partial;
+    pm.range = displacementRange(box, radius, bounds);
+    FusedResult out;
+    out.weight = fusion.weight;
+    if (pm.range.empty() || box.empty()) {
+        pm.values.clear();
+        pm.known.clear();
+        return out;
+    }
+    const int columns = pm.columns();
+    const std::size_t n = static_cast<std::size_t>(columns) * pm.rows();
+    pm.values.resize(n);
+    pm.known.assign(n, 0);
+    auto index = [&](int dx, int dy) {
+        return static_cast<std::size_t>(dy - pm.range.dyMin) * columns + (dx - pm.range.dxMin);
+    };
+    int bw = 0, bh = 0;
+    const std::vector<int> xs = blockOrigins(pm.range.dxMin, pm.range.dxMax, fusion.block, &bw);
+    const std::vector<int> ys = blockOrigins(pm.range.dyMin, pm.range.dyMax, fusion.block, &bh);
+    const int nbx = static_cast<int>(xs.size()), nby = static_cast<int>(ys.size());
+    std::vector<std::int64_t> bound(static_cast<std::size_t>(nbx) * nby);
+
+    // The block stage: the union window (every window of the block at once) and the window at
+    // the block's origin travel over the origins together in serpentine order, the inner axis
+    // the one whose step moves the shorter lines (as serpentineWith's); bands along the outer
+    // axis run in parallel, each with its own windows.
+    const bool innerIsX = box.height <= box.width;
+    const int outerCount = innerIsX ? nby : nbx, innerCount = innerIsX ? nbx : nby;
+    auto stage = [&](int outerFrom, int outerTo) {
+        SlidingMerit whole(map, target, weights), corner(map, target, weights);
+        bool placed = false;
+        for (int o = outerFrom; o < outerTo; ++o)
+            for (int step = 0; step < innerCount; ++step) {
+                const int in = (o - outerFrom) % 2 == 0 ? step : innerCount - 1 - step;
+                const int i = innerIsX ? in : o, j = innerIsX ? o : in;
+                const int x = box.x + xs[i], y = box.y + ys[j];
+                if (!placed) {
+                    whole.place(x, y, box.width + bw - 1, box.height + bh - 1);
+                    corner.place(x, y, box.width, box.height);
+                    placed = true;
+                } else {
+                    // At most one block's side along one axis: sliding both side by side.
+                    moveBoth(whole, corner, x - corner.x(), y - corner.y());
+                }
+                bound[static_cast<std::size_t>(j) * nbx + i] = whole.value();
+                const std::size_t at = index(xs[i], ys[j]);
+                pm.values[at] = corner.value();
+                pm.known[at] = 1;
+            }
+    };
+    const unsigned bands
+        = pool ? std::min<unsigned>(pool->size(), static_cast<unsigned>(outerCount)) : 1;
+    if (bands <= 1)
+        stage(0, outerCount);
+    else
+        pool->parallelFor(bands, [&](std::size_t b) {
+            stage(static_cast<int>(b * outerCount / bands),
+                static_cast<int>((b + 1) * outerCount / bands));
+        });
+
+    // Opening a block: every merit in it, by one window that travels from block to block.
+    SlidingMerit probe(map, target, weights);
+    bool probePlaced = false;
+    std::vector<std::uint8_t> opened(bound.size(), 0);
+    auto open = [&](std::size_t k, auto each) {
+        const int ox = xs[k % nbx], oy = ys[k / nbx];
+        if (!probePlaced) {
+            probe.place(box.x + ox, box.y + oy, box.width, box.height);
+            probePlaced = true;
+        } else {
+            probe.moveTo(box.x + ox, box.y + oy);
+        }
+        serpentineWith(probe, box, DisplacementRange{ox, ox + bw - 1, oy, oy + bh - 1},
+            [&](int dx, int dy, std::int64_t value) {
+                const std::size_t at = index(dx, dy);
+                pm.values[at] = value;
+                pm.known[at] = 1;
+                each(dx, dy, value);
+            });
+        opened[k] = 1;
+    };
+    // Blocks best bound first (ties by index: any order gives the same result).
+    auto byBound = [](const std::vector<double> &key) {
+        std::vector<std::size_t> order(key.size());
+        for (std::size_t k = 0; k < order.size(); ++k)
+            order[k] = k;
+        std::stable_sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return key[a] > key[b]; });
+        return order;
+    };
+
+    const bool fused = fusion.templ && !fusion.templ->empty();
+    std::int64_t top = 0;
+    for (std::size_t k = 0; k < bound.size(); ++k)
+        top = std::max(top, pm.values[index(xs[k % nbx], ys[k / nbx])]);
+    if (fused && (fusion.colorFloor > 0.0 || fusion.adaptive)) {
+        // The largest colour merit: no block whose bound is at most the best found holds more.
+        std::vector<double> key(bound.begin(), bound.end());
+        for (std::size_t k : byBound(key)) {
+            if (bound[k] <= top)
+                break;
+            open(k, [&](int, int, std::int64_t value) { top = std::max(top, value); });
+        }
+    }
+    const std::int64_t floor = floorOf(fused, fusion.colorFloor, top);
+    if (fused && fusion.adaptive)
+        out.weight = clarityWeight(fusion.weight, top / fusion.selfMerit,
+            latticeMean(pm, fusion.block, fusion.selfMerit), *fusion.templ);
+    const double weight = out.weight;
+    auto templAt = [&](std::size_t at) { return fused ? (*fusion.templ)[at] : 0.0; };
+
+    // The best of what is known, then the blocks whose bound on the fused score reaches it.
+    FusedChoice best;
+    bool first = true;
+    auto visit = [&](int dx, int dy, std::int64_t merit) {
+        if (merit < floor)
+            return;
+        const double t = templAt(index(dx, dy));
+        consider(
+            &best, &first, dx, dy, merit, t, fusedScore(fused, weight, t, merit, fusion.selfMerit));
+    };
+    for (int dy = pm.range.dyMin; dy <= pm.range.dyMax; ++dy)
+        for (int dx = pm.range.dxMin; dx <= pm.range.dxMax; ++dx)
+            if (pm.known[index(dx, dy)])
+                visit(dx, dy, pm.values[index(dx, dy)]);
+    std::vector<double> key(bound.size(), -1e300);
+    for (std::size_t k = 0; k < bound.size(); ++k) {
+        if (opened[k] || bound[k] < floor)
+            continue; // nothing new there, or nothing that may be chosen
+        double tMax = 0.0;
+        if (fused) {
+            const int ox = xs[k % nbx], oy = ys[k / nbx];
+            tMax = -1e300;
+            for (int dy = oy; dy < oy + bh; ++dy)
+                for (int dx = ox; dx < ox + bw; ++dx)
+                    tMax = std::max(tMax, templAt(index(dx, dy)));
+        }
+        // Every score in the block is at most this: the score grows with t and the merit.
+        key[k] = fusedScore(fused, weight, tMax, bound[k], fusion.selfMerit);
+    }
+    for (std::size_t k : byBound(key)) {
+        if (key[k] < best.score)
+            break; // (opened blocks and those under the floor sort last)
+        open(k, visit);
+    }
+    out.choice = best;
+    if (stats) {
+        stats->blocks += static_cast<long long>(bound.size());
+        for (std::uint8_t o : opened)
+            stats->opened += o;
+    }
+    return out;
 }
 
 } // namespace cht

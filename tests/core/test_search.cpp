@@ -232,3 +232,208 @@ TEST(FusedChoice, HandComputedWithAndWithoutTheColourFloor)
     EXPECT_EQ(chooseFused(flat, std::vector<float>(9, 0.2f), 0.5, 100.0, 0.5).dx, 0);
     EXPECT_EQ(chooseFused(flat, std::vector<float>(9, 0.2f), 0.5, 100.0, 0.5).dy, 0);
 }
+
+TEST(BranchAndBound, BlockOriginsHandComputed)
+{
+    int size = 0;
+    // 11 displacements -3..7 in blocks of 4: -3, 1 and the last flush with 7 (overlapping).
+    EXPECT_EQ(blockOrigins(-3, 7, 4, &size), (std::vector<int>{-3, 1, 4}));
+    EXPECT_EQ(size, 4);
+    // An exact multiple: no overlap.
+    EXPECT_EQ(blockOrigins(0, 7, 4, &size), (std::vector<int>{0, 4}));
+    // Shorter than a block: one block of the whole axis.
+    EXPECT_EQ(blockOrigins(-1, 1, 8, &size), (std::vector<int>{-1}));
+    EXPECT_EQ(size, 3);
+    // Blocks of 1: every displacement.
+    EXPECT_EQ(blockOrigins(2, 4, 1, &size), (std::vector<int>{2, 3, 4}));
+    EXPECT_TRUE(blockOrigins(3, 2, 4, &size).empty());
+    EXPECT_EQ(size, 0);
+}
+
+TEST(BranchAndBound, FusionOverTheLatticeHandComputed)
+{
+    // A 3x1 area (dx = -1, 0, 1), merits 10, 80, 100 (self 100), template 0.9, 0.5, 0.1; blocks
+    // of 2 start at -1 and 0: the colour's mean over the lattice is (0.1 + 0.8) / 2 = 0.45,
+    // p_c = 1 - 0.45 = 0.55; the template's mean is 0.5 over all three, p_t = 0.4. w' = 0.7 *
+    // 0.4 / (0.7 * 0.4 + 0.3 * 0.55) = 0.28 / 0.445.
+    MeritMap m;
+    m.range = DisplacementRange{-1, 1, 0, 0};
+    m.values = {10, 80, 100};
+    const std::vector<float> t = {0.9f, 0.5f, 0.1f};
+    Fusion f;
+    f.templ = &t;
+    f.selfMerit = 100.0;
+    f.colorFloor = 0.0;
+    f.block = 2;
+    const FusedResult r = fuseFull(m, f);
+    EXPECT_NEAR(r.weight, 0.28 / 0.445, 1e-6);
+    // Scores: 0.629 * 0.9 + 0.371 * 0.1 = 0.603, 0.629 * 0.5 + 0.371 * 0.8 = 0.611, 0.434.
+    EXPECT_EQ(r.choice.dx, 0);
+    // Blocks of 1: the mean over all three (0.633), as before the lattice: p_c = 0.367,
+    // w' = 0.28 / (0.28 + 0.11) = 0.718; 0.718 * 0.9 + 0.282 * 0.1 = 0.674 wins at dx = -1.
+    f.block = 1;
+    const FusedResult all = fuseFull(m, f);
+    EXPECT_NEAR(all.weight, 0.28 / (0.28 + 0.3 * (1.0 - 1.9 / 3.0)), 1e-6);
+    EXPECT_EQ(all.choice.dx, -1);
+}
+
+namespace
+{
+
+// fusePruned against fuseFull over the full map, with the same fusion; and every merit the
+// pruned search reports equals the full map's.
+void checkPruned(const IndexMap &map, const Box &box, int m, const Box &bounds,
+    const Histogram &target, const std::vector<std::int64_t> &weights, Fusion fusion,
+    PruneStats *stats = nullptr)
+{
+    const MeritMap full = exhaustiveMeritMap(map, box, m, bounds, target, weights);
+    if (full.empty())
+        return;
+    const FusedResult ref = fuseFull(full, fusion);
+    for (unsigned threads : {0u, 2u, 3u}) {
+        ThreadPool pool(std::max(threads, 1u));
+        MeritMap partial;
+        const FusedResult got = fusePruned(map, box, m, bounds, target, weights, fusion, &partial,
+            stats, threads ? &pool : nullptr);
+        ASSERT_EQ(got.choice.dx, ref.choice.dx) << threads << " threads, block " << fusion.block;
+        ASSERT_EQ(got.choice.dy, ref.choice.dy);
+        ASSERT_EQ(got.choice.merit, ref.choice.merit);
+        ASSERT_EQ(got.choice.score, ref.choice.score);
+        ASSERT_EQ(got.choice.templateValue, ref.choice.templateValue);
+        ASSERT_EQ(got.weight, ref.weight);
+        ASSERT_EQ(partial.values.size(), full.values.size());
+        for (std::size_t i = 0; i < full.values.size(); ++i) {
+            if (partial.known[i]) {
+                ASSERT_EQ(partial.values[i], full.values[i]) << i;
+            }
+        }
+    }
+}
+
+} // namespace
+
+TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
+{
+    std::mt19937 rng(20261220);
+    for (int iter = 0; iter < 150; ++iter) {
+        const int width = 10 + static_cast<int>(rng() % 50);
+        const int height = 10 + static_cast<int>(rng() % 50);
+        const int k = 1 + static_cast<int>(rng() % 3);
+        const Image img = randomImage(rng, width, height, 3, 2 + static_cast<int>(rng() % 4));
+        const int bw = 1 + static_cast<int>(rng() % std::min(width, 16));
+        const int bh = 1 + static_cast<int>(rng() % std::min(height, 16));
+        const Box box{static_cast<int>(rng() % (width - bw + 1)),
+            static_cast<int>(rng() % (height - bh + 1)), bw, bh};
+        const int m = static_cast<int>(rng() % 20) + (iter % 7 == 0 ? 40 : 0);
+        ColorQuantizer q(PixelFormat::RGB, k, ColorSpace::RGB);
+        IndexMap all;
+        q.quantize(img.view(), img.view().bounds(), &all);
+        const Box modelBox{static_cast<int>(rng() % (width - bw + 1)),
+            static_cast<int>(rng() % (height - bh + 1)), bw, bh};
+        ModelHistograms h = computeModelHistograms(
+            all, modelBox, static_cast<int>(rng() % 4), img.view().bounds(), q.binCount());
+        const auto w = toFixedWeights(computeWeights(h.target, h.background, k, 3, {}));
+        const DisplacementRange r = displacementRange(box, m, img.view().bounds());
+        if (r.empty())
+            continue;
+        // A template answer with a peak somewhere and (every third case) coarse steps, so
+        // that fused scores tie.
+        std::vector<float> templ;
+        const int px = r.dxMin + static_cast<int>(rng() % (r.dxMax - r.dxMin + 1));
+        const int py = r.dyMin + static_cast<int>(rng() % (r.dyMax - r.dyMin + 1));
+        for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+            for (int dx = r.dxMin; dx <= r.dxMax; ++dx) {
+                float v = std::exp(-0.02f
+                              * static_cast<float>((dx - px) * (dx - px) + (dy - py) * (dy - py)))
+                    - 0.1f;
+                if (iter % 3 == 0)
+                    v = std::round(v * 4.0f) / 4.0f;
+                templ.push_back(v);
+            }
+        Fusion f;
+        f.templ = iter % 5 == 4 ? nullptr : &templ;
+        f.weight = (rng() % 11) / 10.0;
+        f.adaptive = iter % 2 == 0;
+        f.selfMerit = std::max<double>(1.0, static_cast<double>(meritFixed(w, h.target, h.target)));
+        f.colorFloor = iter % 4 == 1 ? 0.0 : 0.5;
+        f.block = 2 + static_cast<int>(rng() % 9);
+        checkPruned(all, box, m, img.view().bounds(), h.target, w, f);
+    }
+}
+
+TEST(BranchAndBound, ManyTiesAndFlatMaps)
+{
+    // Few colours and small integer weights: many displacements and blocks score the same.
+    std::mt19937 rng(11);
+    for (int iter = 0; iter < 80; ++iter) {
+        const int width = 6 + static_cast<int>(rng() % 30);
+        const int height = 6 + static_cast<int>(rng() % 30);
+        const Image img = randomImage(rng, width, height, 3, 2);
+        ColorQuantizer q(PixelFormat::RGB, 1, ColorSpace::RGB);
+        IndexMap all;
+        q.quantize(img.view(), img.view().bounds(), &all);
+        const int bw = 1 + static_cast<int>(rng() % std::min(width, 9));
+        const int bh = 1 + static_cast<int>(rng() % std::min(height, 9));
+        const Box box{static_cast<int>(rng() % (width - bw + 1)),
+            static_cast<int>(rng() % (height - bh + 1)), bw, bh};
+        Histogram target(8);
+        std::vector<std::int64_t> weights(8);
+        for (int i = 0; i < 8; ++i) {
+            target[i] = rng() % 4;
+            weights[i] = rng() % 3;
+        }
+        const int m = 1 + static_cast<int>(rng() % 12);
+        const DisplacementRange r = displacementRange(box, m, img.view().bounds());
+        if (r.empty())
+            continue;
+        const std::vector<float> flat(
+            static_cast<std::size_t>(r.dxMax - r.dxMin + 1) * (r.dyMax - r.dyMin + 1), 0.25f);
+        Fusion f;
+        f.templ = iter % 2 ? &flat : nullptr;
+        f.selfMerit = 10.0;
+        f.block = 2 + iter % 4;
+        checkPruned(all, box, m, img.view().bounds(), target, weights, f);
+    }
+}
+
+TEST(BranchAndBound, OpensOnlyTheBlocksNearTheTarget)
+{
+    // A red 12x12 square on a grey and blue checkered background, the model the square's own:
+    // the bound of a block far from the square is 0 (no red in its union window), so only the
+    // blocks whose union windows reach the square are opened.
+    Image img{120, 100, 3, std::vector<std::uint8_t>(120 * 100 * 3)};
+    for (int y = 0; y < 100; ++y)
+        for (int x = 0; x < 120; ++x) {
+            std::uint8_t *p = &img.pixels[(static_cast<std::size_t>(y) * 120 + x) * 3];
+            const bool square = x >= 70 && x < 82 && y >= 50 && y < 62;
+            const bool blue = (x / 4 + y / 4) % 2 == 0;
+            p[0] = square ? 230 : blue ? 20 : 128;
+            p[1] = square ? 20 : blue ? 40 : 128;
+            p[2] = square ? 20 : blue ? 220 : 128;
+        }
+    ColorQuantizer q(PixelFormat::RGB, 4, ColorSpace::RGB);
+    IndexMap all;
+    q.quantize(img.view(), img.view().bounds(), &all);
+    const Box box{40, 30, 12, 12};
+    ModelHistograms h
+        = computeModelHistograms(all, Box{70, 50, 12, 12}, 8, img.view().bounds(), q.binCount());
+    const auto w = toFixedWeights(computeWeights(h.target, h.background, 4, 3, {}));
+    Fusion f;
+    f.selfMerit = static_cast<double>(meritFixed(w, h.target, h.target));
+    f.block = 8;
+    PruneStats stats;
+    MeritMap partial;
+    const FusedResult r
+        = fusePruned(all, box, 40, img.view().bounds(), h.target, w, f, &partial, &stats);
+    EXPECT_EQ(r.choice.dx, 30);
+    EXPECT_EQ(r.choice.dy, 20);
+    EXPECT_DOUBLE_EQ(r.choice.score, 1.0);
+    // Displacements dx -40..40 (81) by dy -30..40 (71); blocks of 8: 11 x 9 = 99. The model is
+    // one colour (the square's 144 red pixels), so a bound reaches the self merit only where
+    // the block's union window (19 x 19) holds the whole square: dx 23..30 and dy 13..20 for
+    // the origin, which only the block at (24, 18) has. Once it is opened no other bound can
+    // beat the 1.0 found there.
+    EXPECT_EQ(stats.blocks, 99);
+    EXPECT_EQ(stats.opened, 1);
+    checkPruned(all, box, 40, img.view().bounds(), h.target, w, f);
+}

@@ -52,6 +52,14 @@ struct MeritMap {
     int columns() const { return range.dxMax - range.dxMin + 1; }
     int rows() const { return range.dyMax - range.dyMin + 1; }
     bool empty() const { return values.empty(); }
+    // A map filled by the pruned search holds exact merits only where known is set; empty
+    // known = every merit is there.
+    std::vector<std::uint8_t> known;
+    bool has(int dx, int dy) const
+    {
+        return known.empty()
+            || known[static_cast<std::size_t>(dy - range.dyMin) * columns() + (dx - range.dxMin)];
+    }
     std::int64_t &at(int dx, int dy)
     {
         return values[static_cast<std::size_t>(dy - range.dyMin) * columns() + (dx - range.dxMin)];
@@ -83,6 +91,49 @@ struct FusedChoice {
 };
 FusedChoice chooseFused(const MeritMap &merits, const std::vector<float> &templ, double weight,
     double selfMerit, double colorFloor);
+
+// Blocks of displacements (branch and bound, below). Along one axis [lo, hi], blocks of `block`
+// displacements start at lo, lo + block, ...; the last starts at hi - block + 1, so that every
+// block has the same size (it may overlap the one before); an axis shorter than `block` is one
+// block of its whole length. *size receives the blocks' length.
+std::vector<int> blockOrigins(int lo, int hi, int block, int *size);
+
+// How the template's answer and the colour merit are fused (chooseFused), with the adaptive
+// weight: per frame each cue counts by how clearly it picks a place, p_t and p_c its peak above
+// its mean over the search area, w' = w p_t / (w p_t + (1 - w) p_c). The template's mean is over
+// every displacement; the colour's over the lattice of block origins (every displacement when
+// block = 1), so that a search that skips displacements knows it exactly.
+struct Fusion {
+    const std::vector<float> *templ = nullptr; // at every displacement; null: colour only
+    double weight = 0.7;
+    bool adaptive = true;
+    double selfMerit = 1.0;
+    double colorFloor = 0.5;
+    int block = 8;
+};
+struct FusedResult {
+    FusedChoice choice;
+    double weight = 0.0; // the frame's weight (adaptive or not)
+};
+// The reference: over a full merit map (not empty).
+FusedResult fuseFull(const MeritMap &merits, const Fusion &fusion);
+
+// The same result without evaluating most displacements (exact branch and bound, after
+// Lampert et al.'s efficient subwindow search). The area is cut into blocks of fusion.block x
+// fusion.block displacements; the union of a block's windows holds at least as many pixels of
+// every colour as any of its windows, so its merit (eq. 15 over the union's histogram) bounds
+// every merit in the block from above. One scan over the block origins gives each block's bound
+// and the exact merit at its origin; blocks are then opened (every merit evaluated) best bound
+// first, first until no block can hold a larger colour merit (the floor and p_c need the
+// maximum), then until no block's bound on the fused score reaches the best score found.
+// Returns fuseFull's result exactly; *partial receives the merits evaluated (known set).
+struct PruneStats {
+    long long blocks = 0; // blocks of the area
+    long long opened = 0; // blocks whose merits were all evaluated
+};
+FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Box &bounds,
+    const Histogram &target, const std::vector<std::int64_t> &weights, const Fusion &fusion,
+    MeritMap *partial, PruneStats *stats = nullptr, ThreadPool *pool = nullptr);
 
 // The merit of windows of one size at many positions (the particle filter's measurements).
 // One window travels from position to position in the given order; each move either slides
