@@ -8,7 +8,8 @@
 //   chtcost --raw FILE W H --targets N [--box WxH] [--frames F] packed RGB frames (vtest.avi)
 //   chtcost --one [--frames F]                                 one 70x110 target at 720x576
 // Common: --threads T (default 1), --boxes FILE (every report, one line each), --set KEY=VALUE
-// (patch-area, max-upsample, scale-interval, local-radius, search-radius, template, scale).
+// (patch-area, max-upsample, scale-interval, local-radius, search-radius, search-block, prune,
+// template, scale).
 // --dump writes the generated frames as raw RGB (for a later --raw run under valgrind, so that
 // rendering is not counted or slowed).
 #include <algorithm>
@@ -52,6 +53,10 @@ void set(cht::TrackerParams &p, const std::string &kv)
         p.local.radius = static_cast<int>(v);
     else if (k == "search-radius")
         p.searchRadius = static_cast<int>(v);
+    else if (k == "search-block")
+        p.searchBlock = static_cast<int>(v);
+    else if (k == "prune")
+        p.pruneSearch = v != 0;
     else if (k == "template")
         p.templateCue.enabled = v != 0;
     else if (k == "scale")
@@ -187,5 +192,14 @@ int main(int argc, char **argv)
         std::fclose(out);
     std::printf("%zu targets, %zu frames %dx%d: %.2f ms per frame (wall clock, load-dependent)\n",
         starts.size(), rgb.size() - 1, width, height, ms / static_cast<double>(rgb.size() - 1));
+    cht::PruneStats pruned;
+    for (std::size_t t = 0; t < starts.size(); ++t)
+        if (const cht::Tracker *one = tracker.find(static_cast<std::uint32_t>(t + 1))) {
+            pruned.blocks += one->pruneStats().blocks;
+            pruned.opened += one->pruneStats().opened;
+        }
+    if (pruned.blocks > 0)
+        std::printf("pruned search: %lld of %lld blocks opened (%.1f %%)\n", pruned.opened,
+            pruned.blocks, 100.0 * static_cast<double>(pruned.opened) / pruned.blocks);
     return 0;
 }

@@ -54,6 +54,13 @@ const Check kChecks[] = {
                 : "search radius m = " + std::to_string(p.searchRadius) + " is negative";
         },
         [](TrackerParams &p, const TrackerParams &fb) { p.searchRadius = fb.searchRadius; }},
+    {"searchBlock",
+        [](const TrackerParams &p, PixelFormat) {
+            return p.searchBlock >= 1 && p.searchBlock <= 64
+                ? std::string()
+                : "search block " + std::to_string(p.searchBlock) + " is outside 1..64";
+        },
+        [](TrackerParams &p, const TrackerParams &fb) { p.searchBlock = fb.searchBlock; }},
     {"local.radius",
         [](const TrackerParams &p, PixelFormat) {
             return p.local.radius >= 0

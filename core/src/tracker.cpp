@@ -306,15 +306,23 @@ const IndexMap &Tracker::indexMap(const ImageView &image, const Box &region, Ind
 }
 
 Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &map,
-    const Box &searchBox, int radius, bool templateOn, double self)
+    const Box &searchBox, int radius, bool templateOn, double self, int predictedDx,
+    int predictedDy)
 {
     AreaChoice found;
     found.weight = params_.templateCue.weight;
-    exhaustiveMeritMap(map, searchBox, radius, image.bounds(), model_.target, model_.weightsFixed,
-        &merits_, searchPool_);
-    const MeritMap &merits = merits_;
-    if (merits.empty())
+    // When the choice lies on a distractor's track (below), every merit is evaluated after all.
+    const bool prune = params_.pruneSearch && params_.searchBlock > 1;
+    const DisplacementRange r = displacementRange(searchBox, radius, image.bounds());
+    if (r.empty() || searchBox.empty()) {
+        merits_.range = r;
+        merits_.values.clear();
+        merits_.known.clear();
         return found;
+    }
+    if (!prune)
+        exhaustiveMeritMap(map, searchBox, radius, image.bounds(), model_.target,
+            model_.weightsFixed, &merits_, searchPool_);
     // The template's answer around the patch at the search box's centre.
     std::vector<float> response;
     const double patchCx = searchBox.x + searchBox.width / 2.0;
@@ -330,7 +338,6 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     const double cellX = gridW_ / (patchW_ * scale_);
     const double cellY = gridH_ / (patchH_ * scale_);
     const double reachU = gridW_ / 2.0 - 1.0, reachV = gridH_ / 2.0 - 1.0;
-    const DisplacementRange &r = merits.range;
     // The template's answer at every displacement (0 beyond its patch).
     std::vector<float> &templ = templ_;
     if (templateOn) {
@@ -342,27 +349,21 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
         CorrelationFilter::sampleResponseGrid(
             response, gridW_, gridH_, us, vs, reachU, reachV, &templ);
     }
-    double &weight = found.weight;
-    if (templateOn && params_.templateCue.adaptiveWeight) {
-        // Each cue counts by how clearly it picks a place this frame: its peak above its
-        // mean over the search area (equal clarity keeps the set weight).
-        double cMax = 0, cSum = 0, tMax = -1e300, tSum = 0;
-        for (std::size_t i = 0; i < merits.values.size(); ++i) {
-            const double c = merits.values[i] / self;
-            cMax = std::max(cMax, c);
-            cSum += c;
-            tMax = std::max(tMax, static_cast<double>(templ[i]));
-            tSum += templ[i];
-        }
-        const double n = static_cast<double>(merits.values.size());
-        const double pc = std::max(cMax - cSum / n, 0.0);
-        const double pt = std::max(tMax - tSum / n, 0.0);
-        if (pc + pt > 0)
-            weight = weight * pt / (weight * pt + (1.0 - weight) * pc);
-    }
+    Fusion fusion;
+    fusion.templ = templateOn ? &templ : nullptr;
+    fusion.weight = params_.templateCue.weight;
+    fusion.adaptive = params_.templateCue.adaptiveWeight;
+    fusion.selfMerit = self;
+    fusion.colorFloor = params_.templateCue.colorFloor;
+    fusion.block = params_.searchBlock;
+    const FusedResult fusedResult = prune
+        ? fusePruned(map, searchBox, radius, image.bounds(), model_.target, model_.weightsFixed,
+            fusion, &merits_, &pruneStats_, searchPool_)
+        : fuseFull(merits_, fusion);
+    const double weight = fusedResult.weight;
+    found.weight = weight;
+    FusedChoice best = fusedResult.choice;
     static const std::vector<float> colorOnly;
-    FusedChoice best = chooseFused(
-        merits, templateOn ? templ : colorOnly, weight, self, params_.templateCue.colorFloor);
     if (state_ == TargetState::Lost && params_.motionBound > 0.0 && distractor_.valid) {
         // A lost target is looked for beside the distractor, not on it: when the choice lies
         // on its track, the distractor is followed there and every place on its track is left
@@ -376,6 +377,9 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
             judge(Cues{best.dx, best.dy, best.merit, best.templateValue}, templateOn, &seen);
             if (cuesAgree(seen, templateOn))
                 seeDistractor(x0 + best.dx, y0 + best.dy);
+            if (!merits_.known.empty())
+                exhaustiveMeritMap(map, searchBox, radius, image.bounds(), model_.target,
+                    model_.weightsFixed, &merits_, searchPool_);
             for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
                 for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
                     if (onDistractor(x0 + dx, y0 + dy))
@@ -384,6 +388,13 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
                 params_.templateCue.colorFloor);
         }
     }
+    if (predictedDx >= r.dxMin && predictedDx <= r.dxMax && predictedDy >= r.dyMin
+        && predictedDy <= r.dyMax)
+        found.predictedMerit = merits_.has(predictedDx, predictedDy)
+            ? merits_.at(predictedDx, predictedDy)
+            : evaluateWindows(map, searchBox.width, searchBox.height,
+                {{searchBox.x + predictedDx, searchBox.y + predictedDy}}, model_.target,
+                model_.weightsFixed)[0];
     found.dx = best.dx;
     found.dy = best.dy;
     found.merit = best.merit;
@@ -524,11 +535,15 @@ Tracker::Cues Tracker::locate(
     Box area = plan.box;
     int areaRadius = plan.radius;
     const bool local = state_ == TargetState::Tracking && localSearchArea(&area, &areaRadius);
+    // The colour merit where the velocity predicts the box (for the reach's test whether the
+    // target is still there), as a displacement of each search box.
+    const int vx = static_cast<int>(std::lround(velocityX_)) + box_.x;
+    const int vy = static_cast<int>(std::lround(velocityY_)) + box_.y;
     AreaChoice found = searchArea(image, indexMap(image, expand(area, areaRadius), &scratch_), area,
-        areaRadius, templateOn, self);
+        areaRadius, templateOn, self, vx - area.x, vy - area.y);
     if (local && found.onEdge) {
         found = searchArea(image, indexMap(image, expand(plan.box, plan.radius), &scratch_),
-            plan.box, plan.radius, templateOn, self);
+            plan.box, plan.radius, templateOn, self, vx - plan.box.x, vy - plan.box.y);
         out->widened = true;
     } else if (local) {
         searchBox = area;
@@ -542,15 +557,8 @@ Tracker::Cues Tracker::locate(
     cues.dy = found.dy + searchBox.y - box_.y;
     cues.merit = found.merit;
     cues.templateValue = found.templateValue;
-    if (params_.motionBound > 0.0 && !merits_.empty()) {
-        // The colour merit where the velocity predicts the box (for the reach's test whether the
-        // target is still there).
-        const int px = static_cast<int>(std::lround(velocityX_)) + box_.x - searchBox.x;
-        const int py = static_cast<int>(std::lround(velocityY_)) + box_.y - searchBox.y;
-        const DisplacementRange &r = merits_.range;
-        if (px >= r.dxMin && px <= r.dxMax && py >= r.dyMin && py <= r.dyMax)
-            cues.predictedMerit = merits_.at(px, py);
-    }
+    if (params_.motionBound > 0.0 && found.predictedMerit >= 0)
+        cues.predictedMerit = found.predictedMerit;
     return cues;
 }
 

@@ -62,6 +62,15 @@ std::vector<PropertyRow<Settings>> buildRows()
         intRow<Settings>("search-radius", "Search radius m",
             "Largest motion per frame searched, pixels each way (the paper's m)",
             CHT_FIELD(params.searchRadius), 0, 4096),
+        intRow<Settings>("search-block", "Search block",
+            "Displacements per side of the blocks the search bounds and skips (exact: the "
+            "same box as evaluating every one); the adaptive weight's colour mean is over "
+            "the blocks' origins; 1 = every displacement, no skipping",
+            CHT_FIELD(params.searchBlock), 1, 64),
+        boolRow<Settings>("search-prune", "Prune the search",
+            "Skip the blocks of displacements that cannot hold the best place (exact); false "
+            "= evaluate every displacement, for comparison",
+            CHT_FIELD(params.pruneSearch)),
         intRow<Settings>("local-radius", "Local search radius",
             "While a target is tracked confidently, search only this many pixels each way (plus "
             "local-speed-factor times its speed) around the place its motion predicts, widening "

@@ -426,3 +426,46 @@ TEST(Tracker, AHiddenTargetIsNotRegainedOnALookalikeThatPassed)
         }
     }
 }
+
+// The pruned search (branch and bound, the default) against every displacement evaluated: the
+// same box, merit, confidence and state on every frame, through look-alikes, losing and
+// regaining (a scene where a look-alike passes while the target hides), with the template and
+// colour alone.
+TEST(Tracker, PrunedSearchEqualsEvaluatingEveryDisplacement)
+{
+    synth::SequenceSpec s = synth::defaultScene(360, 288, 120, 1, 108);
+    synth::makeHiddenLookalike(s);
+    synth::SequenceGenerator gen(s);
+    for (const bool templateCue : {true, false}) {
+        TrackerParams p;
+        p.templateCue.enabled = templateCue;
+        TrackerParams reference = p;
+        reference.pruneSearch = false;
+        Tracker pruned(p), every(reference);
+        std::vector<std::uint8_t> rgb;
+        gen.render(0, rgb);
+        const ImageView first = ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288);
+        ASSERT_TRUE(pruned.init(first, gen.truth(0, 0)));
+        ASSERT_TRUE(every.init(first, gen.truth(0, 0)));
+        int lost = 0;
+        for (int n = 1; n < 120; ++n) {
+            gen.render(n, rgb);
+            const ImageView view = ImageView::packed(PixelFormat::RGB, rgb.data(), 1080, 360, 288);
+            TrackResult a, b;
+            ASSERT_TRUE(pruned.update(view, &a));
+            ASSERT_TRUE(every.update(view, &b));
+            ASSERT_EQ(a.box, b.box) << "frame " << n;
+            ASSERT_EQ(a.merit, b.merit) << "frame " << n;
+            ASSERT_EQ(a.confidence, b.confidence) << "frame " << n;
+            ASSERT_EQ(a.templateWeight, b.templateWeight) << "frame " << n;
+            ASSERT_EQ(a.state, b.state) << "frame " << n;
+            lost += a.state == TargetState::Lost ? 1 : 0;
+        }
+        // The scene does what it is for: the target is lost while hidden, and the pruned
+        // search skipped most blocks while tracking.
+        EXPECT_GE(lost, 3) << templateCue;
+        EXPECT_GT(pruned.pruneStats().blocks, 0);
+        EXPECT_LT(pruned.pruneStats().opened * 4, pruned.pruneStats().blocks);
+        EXPECT_EQ(every.pruneStats().blocks, 0);
+    }
+}

@@ -206,6 +206,14 @@ struct TrackerParams {
     int colorBits = 4; // k (eq. 3)
     ColorSpace colorSpace = ColorSpace::RGB;
     int searchRadius = 50; // m (eq. 16)
+    // Branch and bound over the displacements (exact, fusePruned in search.h): blocks of
+    // searchBlock x searchBlock displacements, each bounded by its union window's merit. The
+    // adaptive weight's colour mean is taken over the blocks' origins; 1 = over every
+    // displacement (the definition before 2026-12-20), and no pruning.
+    int searchBlock = 8;
+    // false: every displacement's merit is evaluated (the reference that the pruned search
+    // equals exactly; the same boxes, slower).
+    bool pruneSearch = true;
     LocalSearchParams local; // a smaller search around the predicted place while tracking
     int backgroundBorder = -1; // b (eq. 6); negative: b = m, as the paper suggests
     WeightParams weights; // w_max and gauss sigma
@@ -262,10 +270,10 @@ struct TrackerParams {
 
     auto tie() const
     {
-        return std::tie(colorBits, colorSpace, searchRadius, local, backgroundBorder, weights,
-            method, particle, adapt, templateCue, scale, colorLearningRate, learnThreshold,
-            lostThreshold, lostAfterFrames, reacquireThreshold, borderExit, motionBound,
-            maxLostFrames, exclusionIou);
+        return std::tie(colorBits, colorSpace, searchRadius, searchBlock, pruneSearch, local,
+            backgroundBorder, weights, method, particle, adapt, templateCue, scale,
+            colorLearningRate, learnThreshold, lostThreshold, lostAfterFrames, reacquireThreshold,
+            borderExit, motionBound, maxLostFrames, exclusionIou);
     }
 };
 CHT_TIED_EQUALITY(TrackerParams);

@@ -115,6 +115,8 @@ public:
     // Pixel updates the particle filter's measurements made, and what rebuilding every
     // particle's histogram would have made (method = Particle).
     const WindowCost &particleCost() const { return particleCost_; }
+    // What the pruned search skipped (blocks of the areas searched, and those opened), summed.
+    const PruneStats &pruneStats() const { return pruneStats_; }
     // Whether the last update used the particle filter (method = Particle, or Auto's choice).
     bool usedParticles() const { return usedParticles_; }
     int lostFrames() const { return lostFrames_; }
@@ -203,9 +205,11 @@ private:
         double templateValue = 0.0;
         double weight = 0.0; // the template's share this frame
         bool onEdge = false;
+        std::int64_t predictedMerit = -1; // the colour merit at `predicted`, -1 outside the area
     };
+    // predicted: the displacement of searchBox whose colour merit is wanted too.
     AreaChoice searchArea(const ImageView &image, const IndexMap &map, const Box &searchBox,
-        int radius, bool templateOn, double self);
+        int radius, bool templateOn, double self, int predictedDx, int predictedDy);
     // The colour indices of `region`: the shared frame map where it covers them, else
     // quantised into `scratch`.
     const IndexMap &indexMap(const ImageView &image, const Box &region, IndexMap *scratch);
@@ -285,6 +289,7 @@ private:
     int motionFrames_ = 0;
     bool usedParticles_ = false;
     WindowCost particleCost_;
+    PruneStats pruneStats_;
 };
 
 } // namespace cht
