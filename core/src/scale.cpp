@@ -2,6 +2,8 @@
 // The scale estimate: three sizes of the template's patch, the best peak wins.
 #include "colorhisttrack/scale.h"
 
+#include "colorhisttrack/threadpool.h"
+
 #include <algorithm>
 #include <utility>
 #include <vector>
@@ -17,35 +19,54 @@ bool ScaleEstimator::countFrame(const ScaleParams &params)
 }
 
 ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const CorrelationFilter &filter,
-    const PatchGeometry &unit, double scale, const ScaleParams &params, PatchFeatures *stay)
+    const PatchGeometry &unit, double scale, const ScaleParams &params, PatchFeatures *stay,
+    ThreadPool *pool)
 {
     framesSince_ = 0;
-    ScaleEstimate best;
-    best.penalty = params.penalty;
     const double steps[3] = {1.0 / params.step, 1.0, params.step};
-    double bestPeak = -1e300;
-    for (double s : steps) {
-        PatchGeometry geometry = unit;
-        geometry.width = unit.width * (scale * s);
-        geometry.height = unit.height * (scale * s);
-        // The search read this patch already when the box stayed where it was searched.
-        const bool searched = s == 1.0 && stay && stay->valid && geometry == stay->geometry;
+    struct Probe {
+        PatchGeometry geometry;
+        bool searched = false;
         FeatureMap features;
         CorrelationFilter::Spectra spectra;
-        if (!searched) {
-            extractFeatures(image, geometry, &features);
-            filter.transform(features, &spectra);
+        double peak = 0.0;
+    };
+    Probe probes[3];
+    auto run = [&](std::size_t i) {
+        Probe &p = probes[i];
+        p.geometry = unit;
+        p.geometry.width = unit.width * (scale * steps[i]);
+        p.geometry.height = unit.height * (scale * steps[i]);
+        // The search read this patch already when the box stayed where it was searched.
+        p.searched = steps[i] == 1.0 && stay && stay->valid && p.geometry == stay->geometry;
+        if (!p.searched) {
+            extractFeatures(image, p.geometry, &p.features);
+            filter.transform(p.features, &p.spectra);
         }
         std::vector<float> response;
-        filter.respond(searched ? stay->spectra : spectra, &response);
-        if (s == 1.0 && stay && !searched) {
+        filter.respond(p.searched ? stay->spectra : p.spectra, &response);
+        p.peak = *std::max_element(response.begin(), response.end());
+    };
+    if (pool && pool->size() > 1)
+        pool->parallelFor(3, run);
+    else
+        for (std::size_t i = 0; i < 3; ++i)
+            run(i);
+
+    ScaleEstimate best;
+    best.penalty = params.penalty;
+    double bestPeak = -1e300;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double s = steps[i];
+        Probe &p = probes[i];
+        if (s == 1.0 && stay && !p.searched) {
             // Learning at this size and place reads the same patch.
-            stay->geometry = geometry;
-            stay->features = std::move(features);
-            stay->spectra = std::move(spectra);
+            stay->geometry = p.geometry;
+            stay->features = std::move(p.features);
+            stay->spectra = std::move(p.spectra);
             stay->valid = true;
         }
-        double peak = *std::max_element(response.begin(), response.end());
+        double peak = p.peak;
         if (s != 1.0)
             peak *= params.penalty;
         else

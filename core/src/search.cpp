@@ -549,13 +549,17 @@ FusedResult fuseFull(const MeritMap &merits, const Fusion &fusion)
 
 FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Box &bounds,
     const Histogram &target, const std::vector<std::int64_t> &weights, const Fusion &fusion,
-    MeritMap *partial, PruneStats *stats, ThreadPool *pool)
+    MeritMap *partial, PruneStats *stats, ThreadPool *pool, const std::function<void()> &alongside)
 {
     MeritMap &pm = *partial;
     pm.range = displacementRange(box, radius, bounds);
     FusedResult out;
     out.weight = fusion.weight;
+    if (alongside && !pool)
+        alongside();
     if (pm.range.empty() || box.empty()) {
+        if (alongside && pool)
+            alongside();
         pm.values.clear();
         pm.known.clear();
         return out;
@@ -601,15 +605,24 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
                 pm.known[at] = 1;
             }
     };
-    const unsigned bands
-        = pool ? std::min<unsigned>(pool->size(), static_cast<unsigned>(outerCount)) : 1;
-    if (bands <= 1)
-        stage(0, outerCount);
+    // Beside another job, twice as many bands as threads: whichever thread ends first takes
+    // the next band (the job is item 0, taken first).
+    const unsigned wanted = pool ? pool->size() * (alongside ? 2 : 1) : 1;
+    const unsigned bands = std::min<unsigned>(wanted, static_cast<unsigned>(outerCount));
+    const std::size_t jobs = pool && alongside ? 1 : 0;
+    auto band = [&](std::size_t item) {
+        if (item < jobs) {
+            alongside();
+            return;
+        }
+        const std::size_t b = item - jobs;
+        stage(static_cast<int>(b * outerCount / bands),
+            static_cast<int>((b + 1) * outerCount / bands));
+    };
+    if (!pool || bands + jobs <= 1)
+        band(0);
     else
-        pool->parallelFor(bands, [&](std::size_t b) {
-            stage(static_cast<int>(b * outerCount / bands),
-                static_cast<int>((b + 1) * outerCount / bands));
-        });
+        pool->parallelFor(bands + jobs, band);
 
     // Opening a block: every merit in it, by one window that travels from block to block.
     SlidingMerit probe(map, target, weights);
@@ -672,10 +685,16 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
         consider(
             &best, &first, dx, dy, merit, t, fusedScore(fused, weight, t, merit, fusion.selfMerit));
     };
-    for (int dy = pm.range.dyMin; dy <= pm.range.dyMax; ++dy)
-        for (int dx = pm.range.dxMin; dx <= pm.range.dxMax; ++dx)
-            if (pm.known[index(dx, dy)])
+    for (std::size_t k = 0; k < bound.size(); ++k) {
+        const int ox = xs[k % nbx], oy = ys[k / nbx];
+        if (!opened[k]) {
+            visit(ox, oy, pm.values[index(ox, oy)]);
+            continue;
+        }
+        for (int dy = oy; dy < oy + bh; ++dy)
+            for (int dx = ox; dx < ox + bw; ++dx)
                 visit(dx, dy, pm.values[index(dx, dy)]);
+    }
     std::vector<double> key(bound.size(), -1e300);
     for (std::size_t k = 0; k < bound.size(); ++k) {
         if (opened[k] || bound[k] < floor)

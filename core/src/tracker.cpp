@@ -323,32 +323,32 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     if (!prune)
         exhaustiveMeritMap(map, searchBox, radius, image.bounds(), model_.target,
             model_.weightsFixed, &merits_, searchPool_);
-    // The template's answer around the patch at the search box's centre.
-    std::vector<float> response;
-    const double patchCx = searchBox.x + searchBox.width / 2.0;
-    const double patchCy = searchBox.y + searchBox.height / 2.0;
-    if (templateOn) {
+    // The template's answer around the patch at the search box's centre, then at every
+    // displacement (0 beyond its patch).
+    std::vector<float> &templ = templ_;
+    auto answerTemplate = [&] {
+        std::vector<float> response;
         // Kept: the scale estimate and the learning read the same patch when the box stays.
-        stayPatch_.geometry = patchAt(patchCx, patchCy, scale_);
+        stayPatch_.geometry = patchAt(
+            searchBox.x + searchBox.width / 2.0, searchBox.y + searchBox.height / 2.0, scale_);
         extractFeatures(image, stayPatch_.geometry, &stayPatch_.features);
         filter_.transform(stayPatch_.features, &stayPatch_.spectra);
         stayPatch_.valid = true;
         filter_.respond(stayPatch_.spectra, &response);
-    }
-    const double cellX = gridW_ / (patchW_ * scale_);
-    const double cellY = gridH_ / (patchH_ * scale_);
-    const double reachU = gridW_ / 2.0 - 1.0, reachV = gridH_ / 2.0 - 1.0;
-    // The template's answer at every displacement (0 beyond its patch).
-    std::vector<float> &templ = templ_;
-    if (templateOn) {
+        const double cellX = gridW_ / (patchW_ * scale_);
+        const double cellY = gridH_ / (patchH_ * scale_);
         std::vector<double> us, vs;
         for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
             us.push_back(dx * cellX);
         for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
             vs.push_back(dy * cellY);
         CorrelationFilter::sampleResponseGrid(
-            response, gridW_, gridH_, us, vs, reachU, reachV, &templ);
-    }
+            response, gridW_, gridH_, us, vs, gridW_ / 2.0 - 1.0, gridH_ / 2.0 - 1.0, &templ);
+    };
+    // One target over the pool: the template's answer is computed beside the colour's bounds.
+    const bool alongside = templateOn && prune && searchPool_;
+    if (templateOn && !alongside)
+        answerTemplate();
     Fusion fusion;
     fusion.templ = templateOn ? &templ : nullptr;
     fusion.weight = params_.templateCue.weight;
@@ -358,7 +358,8 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     fusion.block = params_.searchBlock;
     const FusedResult fusedResult = prune
         ? fusePruned(map, searchBox, radius, image.bounds(), model_.target, model_.weightsFixed,
-            fusion, &merits_, &pruneStats_, searchPool_)
+            fusion, &merits_, &pruneStats_, searchPool_,
+            alongside ? std::function<void()>(answerTemplate) : std::function<void()>())
         : fuseFull(merits_, fusion);
     const double weight = fusedResult.weight;
     found.weight = weight;
@@ -676,7 +677,7 @@ void Tracker::stepScale(const ImageView &image)
 {
     const ScaleParams &sp = params_.scale;
     const ScaleEstimate e = scaleEstimator_.estimate(
-        image, filter_, patchAt(centerX_, centerY_, 1.0), scale_, sp, &stayPatch_);
+        image, filter_, patchAt(centerX_, centerY_, 1.0), scale_, sp, &stayPatch_, searchPool_);
     if (e.factor == 1.0 || !ScaleEstimator::fits(sp, sizeW_, sizeH_, e.factor, width_, height_))
         return;
     if (sp.colorCheck > 0.0 && !e.clear() && !colorAgreesWithScale(image, e.factor))

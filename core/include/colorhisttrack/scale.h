@@ -11,6 +11,8 @@
 namespace cht
 {
 
+class ThreadPool;
+
 // One patch's features and their spectra, kept so that learning at the same place and size
 // reads the patch once.
 struct PatchFeatures {
@@ -45,9 +47,10 @@ public:
     // at scale * {1 / step, 1, step}; a change must beat staying by the penalty. The patch of
     // the current size goes to `stay`, for learning; a valid `stay` of that very geometry (the
     // search's patch, when the box stayed) is read instead of extracted again. Starts a new
-    // interval.
+    // interval. With a pool the three sizes are probed in parallel (the same result).
     ScaleEstimate estimate(const ImageView &image, const CorrelationFilter &filter,
-        const PatchGeometry &unit, double scale, const ScaleParams &params, PatchFeatures *stay);
+        const PatchGeometry &unit, double scale, const ScaleParams &params, PatchFeatures *stay,
+        ThreadPool *pool = nullptr);
 
     // A size that changed is estimated again in the next frame.
     void changed(const ScaleParams &params) { framesSince_ = params.interval; }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "colorhisttrack/histogram.h"
@@ -131,9 +132,13 @@ struct PruneStats {
     long long blocks = 0; // blocks of the area
     long long opened = 0; // blocks whose merits were all evaluated
 };
+// With a pool, the block stage runs in bands across it, and `alongside` (if set) runs there too,
+// beside the bands; it returns before the template's answer (fusion.templ) is first read, so
+// `alongside` may compute it. Without a pool `alongside` runs first.
 FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Box &bounds,
     const Histogram &target, const std::vector<std::int64_t> &weights, const Fusion &fusion,
-    MeritMap *partial, PruneStats *stats = nullptr, ThreadPool *pool = nullptr);
+    MeritMap *partial, PruneStats *stats = nullptr, ThreadPool *pool = nullptr,
+    const std::function<void()> &alongside = {});
 
 // The merit of windows of one size at many positions (the particle filter's measurements).
 // One window travels from position to position in the given order; each move either slides
