@@ -24,14 +24,7 @@ ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const Correlation
 {
     framesSince_ = 0;
     const double steps[3] = {1.0 / params.step, 1.0, params.step};
-    struct Probe {
-        PatchGeometry geometry;
-        bool searched = false;
-        FeatureMap features;
-        CorrelationFilter::Spectra spectra;
-        double peak = 0.0;
-    };
-    Probe probes[3];
+    Probe *probes = probes_;
     auto run = [&](std::size_t i) {
         Probe &p = probes[i];
         p.geometry = unit;
@@ -43,9 +36,8 @@ ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const Correlation
             extractFeatures(image, p.geometry, &p.features);
             filter.transform(p.features, &p.spectra);
         }
-        std::vector<float> response;
-        filter.respond(p.searched ? stay->spectra : p.spectra, &response);
-        p.peak = *std::max_element(response.begin(), response.end());
+        filter.respond(p.searched ? stay->spectra : p.spectra, &p.response);
+        p.peak = *std::max_element(p.response.begin(), p.response.end());
     };
     if (pool && pool->size() > 1)
         pool->parallelFor(3, run);
@@ -62,8 +54,9 @@ ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const Correlation
         if (s == 1.0 && stay && !p.searched) {
             // Learning at this size and place reads the same patch.
             stay->geometry = p.geometry;
-            stay->features = std::move(p.features);
-            stay->spectra = std::move(p.spectra);
+            // Swapped: the probe keeps the storage of the same size for the next frame.
+            std::swap(stay->features, p.features);
+            std::swap(stay->spectra, p.spectra);
             stay->valid = true;
         }
         double peak = p.peak;

@@ -327,7 +327,7 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
     // displacement (0 beyond its patch).
     std::vector<float> &templ = templ_;
     auto answerTemplate = [&] {
-        std::vector<float> response;
+        std::vector<float> &response = response_;
         // Kept: the scale estimate and the learning read the same patch when the box stays.
         stayPatch_.geometry = patchAt(
             searchBox.x + searchBox.width / 2.0, searchBox.y + searchBox.height / 2.0, scale_);
@@ -337,7 +337,9 @@ Tracker::AreaChoice Tracker::searchArea(const ImageView &image, const IndexMap &
         filter_.respond(stayPatch_.spectra, &response);
         const double cellX = gridW_ / (patchW_ * scale_);
         const double cellY = gridH_ / (patchH_ * scale_);
-        std::vector<double> us, vs;
+        std::vector<double> &us = cellsU_, &vs = cellsV_;
+        us.clear();
+        vs.clear();
         for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
             us.push_back(dx * cellX);
         for (int dy = r.dyMin; dy <= r.dyMax; ++dy)

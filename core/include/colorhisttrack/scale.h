@@ -62,6 +62,16 @@ public:
 
 private:
     int framesSince_ = 0; // tracked frames since the last estimate
+    // Each size's patch, kept so that no frame allocates them again.
+    struct Probe {
+        PatchGeometry geometry;
+        bool searched = false;
+        FeatureMap features;
+        CorrelationFilter::Spectra spectra;
+        std::vector<float> response;
+        double peak = 0.0;
+    };
+    Probe probes_[3];
 };
 
 } // namespace cht

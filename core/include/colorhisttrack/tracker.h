@@ -238,6 +238,9 @@ private:
     ThreadPool *searchPool_ = nullptr;
     const FrameIndexMap *frameMap_ = nullptr;
     MeritMap merits_; // the exhaustive search's, kept to reuse its storage
+    // The template's response over its patch and the displacements in cells (storage kept).
+    std::vector<float> response_;
+    std::vector<double> cellsU_, cellsV_;
     std::vector<float> templ_; // the template's answer at each displacement, likewise
     TargetState state_ = TargetState::Tracking;
     int lowFrames_ = 0;
