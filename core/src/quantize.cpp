@@ -146,6 +146,15 @@ struct DirectIndex {
     }
 };
 
+// DirectIndex for one k known at compile time (the default k = 4): constant shifts.
+template <int K> struct DirectIndexK {
+    std::uint16_t operator()(std::uint32_t a, std::uint32_t b, std::uint32_t c) const
+    {
+        return static_cast<std::uint16_t>(
+            ((a >> (8 - K)) << (2 * K)) | ((b >> (8 - K)) << K) | (c >> (8 - K)));
+    }
+};
+
 struct TableIndex {
     const std::uint16_t *table;
     std::uint16_t operator()(std::uint32_t a, std::uint32_t b, std::uint32_t c) const
@@ -155,10 +164,36 @@ struct TableIndex {
     }
 };
 
+// The layout as compile-time constants, so that the compiler can vectorise the row loop (the
+// same indices as the runtime layout; the quantisation runs over every search area).
+template <int Bytes, int Red, int Green, int Blue, typename Index>
+void quantizePackedFixed(const ImageView &image, const Box &region, Index index, std::uint16_t *out)
+{
+    for (int y = region.y; y < region.y + region.height; ++y) {
+        const std::uint8_t *p = image.planes[0] + static_cast<std::size_t>(y) * image.strides[0]
+            + static_cast<std::size_t>(region.x) * Bytes;
+        for (int i = 0; i < region.width; ++i)
+            out[i] = index(p[i * Bytes + Red], p[i * Bytes + Green], p[i * Bytes + Blue]);
+        out += region.width;
+    }
+}
+
 template <typename Index>
 void quantizePacked(const ImageView &image, const Box &region, const PackedLayout &layout,
     Index index, std::uint16_t *out)
 {
+    const auto is = [&](int bytes, int r, int g, int b) {
+        return layout.bytesPerPixel == bytes && layout.red == r && layout.green == g
+            && layout.blue == b;
+    };
+    if (is(3, 0, 1, 2))
+        return quantizePackedFixed<3, 0, 1, 2>(image, region, index, out);
+    if (is(3, 2, 1, 0))
+        return quantizePackedFixed<3, 2, 1, 0>(image, region, index, out);
+    if (is(4, 0, 1, 2))
+        return quantizePackedFixed<4, 0, 1, 2>(image, region, index, out);
+    if (is(4, 2, 1, 0))
+        return quantizePackedFixed<4, 2, 1, 0>(image, region, index, out);
     for (int y = region.y; y < region.y + region.height; ++y) {
         const std::uint8_t *p = image.planes[0] + static_cast<std::size_t>(y) * image.strides[0]
             + static_cast<std::size_t>(region.x) * layout.bytesPerPixel;
@@ -275,6 +310,11 @@ void ColorQuantizer::quantize(const ImageView &image, const Box &region, IndexMa
             quantizePacked(image, clipped, *layout, index, dst);
         else
             quantizeYuv(image, clipped, index, dst);
+    } else if (colorBits_ == 4) {
+        if (layout)
+            quantizePacked(image, clipped, *layout, DirectIndexK<4>{}, dst);
+        else
+            quantizeYuv(image, clipped, DirectIndexK<4>{}, dst);
     } else {
         const DirectIndex index{8 - colorBits_, colorBits_};
         if (layout)

@@ -61,6 +61,14 @@ TEST(Quantizer, EveryPackedLayoutGivesTheSameIndices)
     IndexMap expected;
     ref.quantize(ImageView::packed(PixelFormat::RGB, rgb.data(), 37 * 3, 37, 23), Box{0, 0, 37, 23},
         &expected);
+    // RGB itself against eq. 3 and 5 pixel by pixel.
+    for (int y = 0; y < 23; ++y)
+        for (int x = 0; x < 37; ++x) {
+            const std::uint8_t *p = &rgb[(static_cast<std::size_t>(y) * 37 + x) * 3];
+            ASSERT_EQ(expected.at(x, y),
+                colorIndex(
+                    reduceChannel(p[0], 4), reduceChannel(p[1], 4), reduceChannel(p[2], 4), 4));
+        }
     for (PixelFormat f : {PixelFormat::BGR, PixelFormat::RGBx, PixelFormat::BGRx, PixelFormat::xRGB,
              PixelFormat::xBGR, PixelFormat::RGBA, PixelFormat::BGRA, PixelFormat::ARGB,
              PixelFormat::ABGR}) {
