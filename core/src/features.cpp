@@ -58,6 +58,18 @@ struct PackedLuma {
         return bt601Luma<float>(p[r], p[g], p[b]);
     }
 };
+// PackedLuma for one layout known at compile time (RGB, BGR and their 4-byte forms): constant
+// offsets in the per-pixel loops; the same arithmetic.
+template <int Bpp, int R, int G, int B> struct FixedPackedLuma {
+    const std::uint8_t *data;
+    int stride;
+    float operator()(int x, int y) const
+    {
+        const std::uint8_t *p
+            = data + static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x) * Bpp;
+        return bt601Luma<float>(p[R], p[G], p[B]);
+    }
+};
 struct PlaneLuma {
     const std::uint8_t *data;
     int stride;
@@ -198,10 +210,29 @@ CHT_VECTOR_CLONES void extractFeatures(
     grey.resize(static_cast<std::size_t>(pw) * ph);
     double sum = 0, sumSq = 0;
     if (const auto layout = packedLayout(image.format)) {
-        const PackedLuma luma{image.planes[0], image.strides[0], layout->bytesPerPixel, layout->red,
-            layout->green, layout->blue};
-        resample(luma, image.width, image.height, left, top, stepX, stepY, pw, ph, cache, grey,
-            &sum, &sumSq);
+        // Each call written out: a lambda would not be compiled into the vector clones.
+        const PackedLayout &l = *layout;
+        const auto is = [&](int bpp, int r, int g, int b) {
+            return l.bytesPerPixel == bpp && l.red == r && l.green == g && l.blue == b;
+        };
+        const std::uint8_t *data = image.planes[0];
+        const int stride = image.strides[0];
+        const int w = image.width, h = image.height;
+        if (is(3, 0, 1, 2))
+            resample(FixedPackedLuma<3, 0, 1, 2>{data, stride}, w, h, left, top, stepX, stepY, pw,
+                ph, cache, grey, &sum, &sumSq);
+        else if (is(3, 2, 1, 0))
+            resample(FixedPackedLuma<3, 2, 1, 0>{data, stride}, w, h, left, top, stepX, stepY, pw,
+                ph, cache, grey, &sum, &sumSq);
+        else if (is(4, 0, 1, 2))
+            resample(FixedPackedLuma<4, 0, 1, 2>{data, stride}, w, h, left, top, stepX, stepY, pw,
+                ph, cache, grey, &sum, &sumSq);
+        else if (is(4, 2, 1, 0))
+            resample(FixedPackedLuma<4, 2, 1, 0>{data, stride}, w, h, left, top, stepX, stepY, pw,
+                ph, cache, grey, &sum, &sumSq);
+        else
+            resample(PackedLuma{data, stride, l.bytesPerPixel, l.red, l.green, l.blue}, w, h, left,
+                top, stepX, stepY, pw, ph, cache, grey, &sum, &sumSq);
     } else {
         const bool video = image.format != PixelFormat::GRAY8; // Y of I420 / NV12
         const PlaneLuma luma{image.planes[0], image.strides[0], video ? 255.0f / 219.0f : 1.0f,
