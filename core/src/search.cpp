@@ -605,9 +605,10 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
                 pm.known[at] = 1;
             }
     };
-    // Beside another job, twice as many bands as threads: whichever thread ends first takes
-    // the next band (the job is item 0, taken first).
-    const unsigned wanted = pool ? pool->size() * (alongside ? 2 : 1) : 1;
+    // Beside another job, one band more than threads: whichever thread ends first takes the
+    // next band (the job is item 0, taken first). Each band places its own windows, so more
+    // bands cost more (one 70x110 target, 2 threads: 3 bands 1.05 ms a frame, 4 bands 1.11).
+    const unsigned wanted = pool ? pool->size() + (alongside ? 1 : 0) : 1;
     const unsigned bands = std::min<unsigned>(wanted, static_cast<unsigned>(outerCount));
     const std::size_t jobs = pool && alongside ? 1 : 0;
     auto band = [&](std::size_t item) {
