@@ -11,6 +11,7 @@
 #include "colorhisttrack/particle.h"
 #include "colorhisttrack/scale.h"
 #include "colorhisttrack/search.h"
+#include "colorhisttrack/threadpool.h"
 
 namespace cht
 {
@@ -789,6 +790,24 @@ void Tracker::seeDistractor(double x, double y)
 
 void Tracker::learn(const ImageView &image, double colorRate, double templateRate)
 {
+    // The colour model and the template learn from the same box independently: with a pool
+    // (one target), side by side.
+    if (searchPool_ && searchPool_->size() > 1) {
+        searchPool_->parallelFor(2, [&](std::size_t i) {
+            if (i == 0)
+                learnTemplate(image, templateRate);
+            else
+                learnColors(image, colorRate);
+        });
+    } else {
+        learnColors(image, colorRate);
+        learnTemplate(image, templateRate);
+    }
+    stayPatch_.valid = false;
+}
+
+void Tracker::learnColors(const ImageView &image, double colorRate)
+{
     const int b = params_.effectiveBorder();
     ModelHistograms hist = computeModelHistograms(indexMap(image, expand(box_, b), &scratch_), box_,
         b, image.bounds(), quantizer_->binCount());
@@ -824,7 +843,10 @@ void Tracker::learn(const ImageView &image, double colorRate, double templateRat
     model_.target = std::move(hist.target);
     model_.background = std::move(hist.background);
     model_.selfMerit = meritFixed(model_.weightsFixed, model_.target, model_.target);
+}
 
+void Tracker::learnTemplate(const ImageView &image, double templateRate)
+{
     if (templateRate > 0.0 && params_.templateCue.enabled && filter_.initialized()) {
         const PatchGeometry geometry = patchAt(centerX_, centerY_, scale_);
         if (stayPatch_.valid && geometry == stayPatch_.geometry) {
@@ -834,7 +856,6 @@ void Tracker::learn(const ImageView &image, double colorRate, double templateRat
             filter_.update(stayPatch_.features, templateRate);
         }
     }
-    stayPatch_.valid = false;
 }
 
 } // namespace cht

@@ -192,6 +192,9 @@ private:
     double meanSide() const;
 
     void learn(const ImageView &image, double colorRate, double templateRate);
+    // learn's two parts (independent of each other).
+    void learnColors(const ImageView &image, double colorRate);
+    void learnTemplate(const ImageView &image, double templateRate);
     PatchGeometry patchAt(double centerX, double centerY, double scale) const;
     void setBoxFromState(const Box &bounds);
     // The best window of a coarse colour search of `radius` around the box, every step-th pixel.
