@@ -228,7 +228,7 @@ void Fft2d::inverseReal(const std::vector<Complex> &data, std::vector<float> *ou
         (*out)[i] = d.re[i] * scale;
 }
 
-void Fft2d::forwardRealPair(
+CHT_VECTOR_CLONES void Fft2d::forwardRealPair(
     const float *a, const float *b, std::vector<Complex> *outA, std::vector<Complex> *outB) const
 {
     const std::size_t plane = static_cast<std::size_t>(width_) * height_;
@@ -241,18 +241,23 @@ void Fft2d::forwardRealPair(
     const Planes &z = scratchB();
     outA->resize(plane);
     outB->resize(plane);
+    const float *re = z.re.data(), *im = z.im.data();
+    Complex *pa = outA->data(), *pb = outB->data();
+    // Element k from Z(k) and Z(-k): conj Z(-k) = (nr, -ni) gives A; (Z(k) - conj Z(-k)) / 2i =
+    // -i/2 (kr - nr, ki + ni) gives B. Column 0 mirrors onto itself, column x onto width - x
+    // (a reversed run, which the compiler vectorises).
+    const auto split = [&](std::size_t at, std::size_t mirror) {
+        const float kr = re[at], ki = im[at], nr = re[mirror], ni = im[mirror];
+        pa[at] = Complex(0.5f * (kr + nr), 0.5f * (ki - ni));
+        pb[at] = Complex(0.5f * (ki + ni), -0.5f * (kr - nr));
+    };
     for (int y = 0; y < height_; ++y) {
         const int ny = y == 0 ? 0 : height_ - y;
-        for (int x = 0; x < width_; ++x) {
-            const int nx = x == 0 ? 0 : width_ - x;
-            const std::size_t at = static_cast<std::size_t>(y) * width_ + x;
-            const std::size_t mirror = static_cast<std::size_t>(ny) * width_ + nx;
-            const float kr = z.re[at], ki = z.im[at], nr = z.re[mirror], ni = z.im[mirror];
-            // conj Z(-k) = (nr, -ni)
-            (*outA)[at] = Complex(0.5f * (kr + nr), 0.5f * (ki - ni));
-            // (Z(k) - conj Z(-k)) / 2i = -i/2 (d), d = (kr - nr, ki + ni)
-            (*outB)[at] = Complex(0.5f * (ki + ni), -0.5f * (kr - nr));
-        }
+        const std::size_t row = static_cast<std::size_t>(y) * width_;
+        const std::size_t mirrorRow = static_cast<std::size_t>(ny) * width_;
+        split(row, mirrorRow);
+        for (int x = 1; x < width_; ++x)
+            split(row + x, mirrorRow + (width_ - x));
     }
 }
 
