@@ -35,6 +35,26 @@ Image randomImage(std::mt19937 &rng, int width, int height, int channels, int le
     return img;
 }
 
+// A box of sides 1..maxSide at a random place inside width x height.
+Box randomBox(std::mt19937 &rng, int width, int height, int maxSide)
+{
+    const int bw = 1 + static_cast<int>(rng() % std::min(width, maxSide));
+    const int bh = 1 + static_cast<int>(rng() % std::min(height, maxSide));
+    return Box{static_cast<int>(rng() % (width - bw + 1)),
+        static_cast<int>(rng() % (height - bh + 1)), bw, bh};
+}
+
+// A model of 8 colours (k = 1) with small counts and small integer weights: many ties.
+void tieProneModel(std::mt19937 &rng, Histogram *target, std::vector<std::int64_t> *weights)
+{
+    target->assign(8, 0);
+    weights->assign(8, 0);
+    for (int i = 0; i < 8; ++i) {
+        (*target)[i] = rng() % 4;
+        (*weights)[i] = rng() % 3;
+    }
+}
+
 // The plain definitions: eq. 3 and 5 per pixel, eq. 4 from scratch, eq. 15, eq. 16.
 std::uint32_t plainIndex(const Image &img, int x, int y, int k)
 {
@@ -162,16 +182,10 @@ TEST(ExhaustiveSearch, MatchesBruteForceWithManyTies)
         const int width = 6 + static_cast<int>(rng() % 30);
         const int height = 6 + static_cast<int>(rng() % 30);
         Case c{randomImage(rng, width, height, 3, 2), {}, 1 + static_cast<int>(rng() % 10), 1};
-        const int bw = 1 + static_cast<int>(rng() % std::min(width, 9));
-        const int bh = 1 + static_cast<int>(rng() % std::min(height, 9));
-        c.box = Box{static_cast<int>(rng() % (width - bw + 1)),
-            static_cast<int>(rng() % (height - bh + 1)), bw, bh};
-        Histogram target(8);
-        std::vector<std::int64_t> weights(8);
-        for (int i = 0; i < 8; ++i) {
-            target[i] = rng() % 4;
-            weights[i] = rng() % 3;
-        }
+        c.box = randomBox(rng, width, height, 9);
+        Histogram target;
+        std::vector<std::int64_t> weights;
+        tieProneModel(rng, &target, &weights);
         checkCase(c, target, weights);
     }
 }
@@ -372,16 +386,10 @@ TEST(BranchAndBound, ManyTiesAndFlatMaps)
         ColorQuantizer q(PixelFormat::RGB, 1, ColorSpace::RGB);
         IndexMap all;
         q.quantize(img.view(), img.view().bounds(), &all);
-        const int bw = 1 + static_cast<int>(rng() % std::min(width, 9));
-        const int bh = 1 + static_cast<int>(rng() % std::min(height, 9));
-        const Box box{static_cast<int>(rng() % (width - bw + 1)),
-            static_cast<int>(rng() % (height - bh + 1)), bw, bh};
-        Histogram target(8);
-        std::vector<std::int64_t> weights(8);
-        for (int i = 0; i < 8; ++i) {
-            target[i] = rng() % 4;
-            weights[i] = rng() % 3;
-        }
+        const Box box = randomBox(rng, width, height, 9);
+        Histogram target;
+        std::vector<std::int64_t> weights;
+        tieProneModel(rng, &target, &weights);
         const int m = 1 + static_cast<int>(rng() % 12);
         const DisplacementRange r = displacementRange(box, m, img.view().bounds());
         if (r.empty())
