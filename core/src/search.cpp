@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <tuple>
 
 namespace cht
@@ -53,12 +54,17 @@ public:
     SlidingMerit(
         const IndexMap &map, const Histogram &target, const std::vector<std::int64_t> &weights)
         : map_(map)
-        , slots_(target.size())
+        , store_(acquire())
+        , slots_(*store_)
     {
+        slots_.resize(target.size());
         for (std::size_t i = 0; i < target.size(); ++i)
             slots_[i]
                 = Slot{static_cast<std::int32_t>(target[i]), static_cast<std::int32_t>(weights[i])};
     }
+    ~SlidingMerit() { spare().push_back(std::move(store_)); }
+    SlidingMerit(const SlidingMerit &) = delete;
+    SlidingMerit &operator=(const SlidingMerit &) = delete;
     std::int64_t value() const { return merit_; }
 
     void addRow(int x, int y, int width)
@@ -165,12 +171,31 @@ private:
         merit_ -= ++s.room > 0 ? s.weight : 0;
     }
 
-    const IndexMap &map_;
     struct Slot {
         std::int32_t room; // H_T(i) - H_X(i)
         std::int32_t weight; // w(i) in fixed point; w_max <= kMaxWMax keeps it in range
     };
-    std::vector<Slot> slots_;
+    // The slot arrays (32 KiB at k = 4) are kept per thread and lent to each window, so that the
+    // many windows of a frame (several per target) allocate nothing.
+    using Store = std::unique_ptr<std::vector<Slot>>;
+    static std::vector<Store> &spare()
+    {
+        static thread_local std::vector<Store> s;
+        return s;
+    }
+    static Store acquire()
+    {
+        std::vector<Store> &s = spare();
+        if (s.empty())
+            return std::make_unique<std::vector<Slot>>();
+        Store out = std::move(s.back());
+        s.pop_back();
+        return out;
+    }
+
+    const IndexMap &map_;
+    Store store_;
+    std::vector<Slot> &slots_;
     std::int64_t merit_ = 0;
     int x_ = 0, y_ = 0, width_ = 0, height_ = 0; // the window, once placed
     bool placed_ = false;
@@ -575,7 +600,16 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
     const std::vector<int> xs = blockOrigins(pm.range.dxMin, pm.range.dxMax, fusion.block, &bw);
     const std::vector<int> ys = blockOrigins(pm.range.dyMin, pm.range.dyMax, fusion.block, &bh);
     const int nbx = static_cast<int>(xs.size()), nby = static_cast<int>(ys.size());
-    std::vector<std::int64_t> bound(static_cast<std::size_t>(nbx) * nby);
+    // Scratch per thread: the vectors below keep their storage from call to call.
+    struct Scratch {
+        std::vector<std::int64_t> bound;
+        std::vector<std::uint8_t> opened;
+        std::vector<double> key;
+        std::vector<std::size_t> order;
+    };
+    static thread_local Scratch scratch;
+    std::vector<std::int64_t> &bound = scratch.bound;
+    bound.assign(static_cast<std::size_t>(nbx) * nby, 0);
 
     // The block stage: the union window (every window of the block at once) and the window at
     // the block's origin travel over the origins together in serpentine order, the inner axis
@@ -628,7 +662,8 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
     // Opening a block: every merit in it, by one window that travels from block to block.
     SlidingMerit probe(map, target, weights);
     bool probePlaced = false;
-    std::vector<std::uint8_t> opened(bound.size(), 0);
+    std::vector<std::uint8_t> &opened = scratch.opened;
+    opened.assign(bound.size(), 0);
     auto open = [&](std::size_t k, auto each) {
         const int ox = xs[k % nbx], oy = ys[k / nbx];
         if (!probePlaced) {
@@ -647,12 +682,15 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
         opened[k] = 1;
     };
     // Blocks best bound first (ties by index: any order gives the same result).
-    auto byBound = [](const std::vector<double> &key) {
-        std::vector<std::size_t> order(key.size());
+    auto byBound = [&](const std::vector<double> &key) -> const std::vector<std::size_t> & {
+        std::vector<std::size_t> &order = scratch.order;
+        order.resize(key.size());
         for (std::size_t k = 0; k < order.size(); ++k)
             order[k] = k;
-        std::stable_sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return key[a] > key[b]; });
+        // Ties by index (stable_sort would allocate a buffer).
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            return key[a] > key[b] || (key[a] == key[b] && a < b);
+        });
         return order;
     };
 
@@ -662,7 +700,8 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
         top = std::max(top, pm.values[index(xs[k % nbx], ys[k / nbx])]);
     if (fused && (fusion.colorFloor > 0.0 || fusion.adaptive)) {
         // The largest colour merit: no block whose bound is at most the best found holds more.
-        std::vector<double> key(bound.begin(), bound.end());
+        std::vector<double> &key = scratch.key;
+        key.assign(bound.begin(), bound.end());
         for (std::size_t k : byBound(key)) {
             if (bound[k] <= top)
                 break;
@@ -696,7 +735,8 @@ FusedResult fusePruned(const IndexMap &map, const Box &box, int radius, const Bo
             for (int dx = ox; dx < ox + bw; ++dx)
                 visit(dx, dy, pm.values[index(dx, dy)]);
     }
-    std::vector<double> key(bound.size(), -1e300);
+    std::vector<double> &key = scratch.key;
+    key.assign(bound.size(), -1e300);
     for (std::size_t k = 0; k < bound.size(); ++k) {
         if (opened[k] || bound[k] < floor)
             continue; // nothing new there, or nothing that may be chosen
