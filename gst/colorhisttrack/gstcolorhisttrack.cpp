@@ -10,12 +10,14 @@
  * colour histograms of each target box and of the ring of background around it give every
  * colour a weight; the next frame is searched exhaustively (or with a particle filter) for the
  * window of highest weighted histogram intersection (method=auto switches to the particle
- * filter while a target moves slowly). With `template` (on) the colour merit of every
- * displacement is fused with a correlation-filter template of the target's layout, and `scale`
- * (on) follows its size (docs/algorithm.md). The frame passes unchanged; each tracked
- * target gets a #GstVideoRegionOfInterestMeta, a tracking meta (#GstChtTrackMeta) and a
- * fingerprint meta for `weightoverlay`, and an element message named `colorhisttrack` lists
- * the targets of each frame.
+ * filter while a target moves slowly). The exhaustive search skips the blocks of displacements
+ * whose bound cannot beat the best place found (branch and bound, exact: `search-prune=false`
+ * evaluates every one and gives the same box; `search-block` sets the blocks' size). With
+ * `template` (on) the colour merit of every displacement is fused with a correlation-filter
+ * template of the target's layout, and `scale` (on) follows its size (docs/algorithm.md). The frame
+ * passes unchanged; each tracked target gets a #GstVideoRegionOfInterestMeta, a tracking meta
+ * (#GstChtTrackMeta) and a fingerprint meta for `weightoverlay`, and an element message named
+ * `colorhisttrack` lists the targets of each frame.
  *
  * Targets start from the `roi` property, the `add-target` action signal, a mouse drag in the
  * video window (right-click on a box removes it), or ROI meta from upstream whose type is

@@ -27,6 +27,20 @@ TEST(TrackerParams, Validation)
     p = {};
     p.weights.gaussSigma = NAN;
     EXPECT_FALSE(validateParams(p, PixelFormat::RGB));
+    // The search's blocks: 1..64 displacements a side.
+    for (int bad : {0, -3, 65}) {
+        p = {};
+        p.searchBlock = bad;
+        const Status s = validateParams(p, PixelFormat::RGB);
+        EXPECT_EQ(s.code(), StatusCode::InvalidArgument) << bad;
+        EXPECT_NE(s.message().find("search block " + std::to_string(bad)), std::string::npos)
+            << s.message();
+    }
+    for (int good : {1, 8, 64}) {
+        p = {};
+        p.searchBlock = good;
+        EXPECT_TRUE(validateParams(p, PixelFormat::RGB)) << good;
+    }
 }
 
 TEST(Tracker, RefusesBadBoxesAndFrames)

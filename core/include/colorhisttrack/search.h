@@ -128,6 +128,8 @@ FusedResult fuseFull(const MeritMap &merits, const Fusion &fusion);
 // first, first until no block can hold a larger colour merit (the floor and p_c need the
 // maximum), then until no block's bound on the fused score reaches the best score found.
 // Returns fuseFull's result exactly; *partial receives the merits evaluated (known set).
+// Preconditions (validateParams ensures them for the tracker): fusion.weight in 0..1 and
+// fusion.selfMerit > 0, so that the score grows with both cues and the bound holds.
 struct PruneStats {
     long long blocks = 0; // blocks of the area
     long long opened = 0; // blocks whose merits were all evaluated
