@@ -80,6 +80,17 @@ struct PlaneLuma {
     }
 };
 
+// h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x]: one row's horizontal interpolation from its
+// luma. A function of its own with nothing aliased, so that the loop keeps its pointers in
+// registers (inside resample's lambda they were reloaded from the stack on every sample).
+CHT_INLINE_INTO_CLONES void blendTaps(const float *__restrict l, const int *__restrict x0,
+    const int *__restrict x1, const float *__restrict gx, const float *__restrict fx,
+    float *__restrict h, int n)
+{
+    for (int x = 0; x < n; ++x)
+        h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x];
+}
+
 // Bilinear resampling of the patch (with a one-pixel margin) into `grey`; returns sum and sum
 // of squares through the pointers.
 // Each output row blends two source rows that were first interpolated horizontally; a source
@@ -138,8 +149,7 @@ CHT_INLINE_INTO_CLONES void resample(const Luma &luma, int width, int height, do
             float *l = sc.rowLuma.data() - rx0;
             for (int x = rx0; x <= rx1; ++x)
                 l[x] = luma(x, sy);
-            for (int x = 0; x < pw; ++x)
-                h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x];
+            blendTaps(l, x0, x1, gx, fx, h, pw);
         } else {
             for (int x = 0; x < pw; ++x)
                 h[x] = luma(x0[x], sy) * gx[x] + luma(x1[x], sy) * fx[x];
