@@ -138,18 +138,17 @@ public:
     void stepX(int dir) { slide(advance(true, dir)); }
     void stepY(int dir) { slide(advance(false, dir)); }
 
-    // One step of the window: the line `out` leaves and the line `in` enters. Where both lines
-    // hold the same colour the histogram does not change, so the pair is skipped; the merit
-    // after the step equals that of removing and adding every pixel.
+    // One step of the window: the line `out` leaves and the line `in` enters, pixel by pixel.
+    // A pair of the same colour is removed and added like any other (the slot and the merit end
+    // as they were): skipping it took a branch that mispredicted often enough to cost more than
+    // it saved (vtest.avi's 100 targets, one thread: 116 -> 112 ms a frame, best of four).
     void slide(const Line &l)
     {
         const std::uint16_t *out = l.out, *in = l.in;
         for (int i = 0; i < l.count; ++i, out += l.step, in += l.step) {
             const std::uint16_t o = *out, n = *in;
-            if (o != n) {
-                remove(o);
-                add(n);
-            }
+            remove(o);
+            add(n);
         }
     }
 
@@ -210,14 +209,10 @@ void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
     const std::uint16_t *ao = la.out, *ai = la.in, *bo = lb.out, *bi = lb.in;
     for (int i = 0; i < both; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
         const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
-        if (o != n) {
-            a.remove(o);
-            a.add(n);
-        }
-        if (p != q) {
-            b.remove(p);
-            b.add(q);
-        }
+        a.remove(o);
+        a.add(n);
+        b.remove(p);
+        b.add(q);
     }
     a.slide(SlidingMerit::Line{ao, ai, la.count - both, la.step});
     b.slide(SlidingMerit::Line{bo, bi, lb.count - both, lb.step});
