@@ -158,22 +158,18 @@ public:
     friend void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir);
 
 private:
-    void add(std::uint16_t i)
-    {
-        // Branch-free: whether room was left is data-dependent and mispredicts half the time.
-        Slot &s = slots_[i];
-        merit_ += s.room-- > 0 ? s.weight : 0;
-    }
-    void remove(std::uint16_t i)
-    {
-        Slot &s = slots_[i];
-        merit_ -= ++s.room > 0 ? s.weight : 0;
-    }
-
     struct Slot {
         std::int32_t room; // H_T(i) - H_X(i)
         std::int32_t weight; // w(i) in fixed point; w_max <= kMaxWMax keeps it in range
     };
+    // What one pixel of the slot's colour entering (leaving) the window adds to (takes from)
+    // the merit. Branch-free: whether room was left is data-dependent and mispredicts half the
+    // time.
+    static std::int64_t added(Slot &s) { return s.room-- > 0 ? s.weight : 0; }
+    static std::int64_t removed(Slot &s) { return ++s.room > 0 ? s.weight : 0; }
+    void add(std::uint16_t i) { merit_ += added(slots_[i]); }
+    void remove(std::uint16_t i) { merit_ -= removed(slots_[i]); }
+
     // The slot arrays (32 KiB at k = 4) are kept per thread and lent to each window, so that the
     // many windows of a frame (several per target) allocate nothing.
     using Store = std::unique_ptr<std::vector<Slot>>;
@@ -207,13 +203,19 @@ void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
     const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
     const int both = std::min(la.count, lb.count);
     const std::uint16_t *ao = la.out, *ai = la.in, *bo = lb.out, *bi = lb.in;
+    // The merits and slot arrays in locals: as members they were loaded and stored on every
+    // update (a and b might have been one window as far as the compiler knew).
+    SlidingMerit::Slot *sa = a.slots_.data(), *sb = b.slots_.data();
+    std::int64_t ma = a.merit_, mb = b.merit_;
     for (int i = 0; i < both; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
         const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
-        a.remove(o);
-        a.add(n);
-        b.remove(p);
-        b.add(q);
+        ma -= SlidingMerit::removed(sa[o]);
+        ma += SlidingMerit::added(sa[n]);
+        mb -= SlidingMerit::removed(sb[p]);
+        mb += SlidingMerit::added(sb[q]);
     }
+    a.merit_ = ma;
+    b.merit_ = mb;
     a.slide(SlidingMerit::Line{ao, ai, la.count - both, la.step});
     b.slide(SlidingMerit::Line{bo, bi, lb.count - both, lb.step});
 }
