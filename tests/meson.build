@@ -26,6 +26,9 @@ test('core-isolation', find_program('check-core-isolation.sh'),
   args : [meson.project_source_root() / 'core', core_lib.full_path()],
   depends : core_lib, suite : 'core')
 
+test('core-no-fma', find_program('check-no-fma.sh'), args : [core_lib.full_path()],
+  depends : core_lib, suite : 'core')
+
 # -Dintrospection=auto without gobject-introspection: the configure summary says the typelib is
 # skipped. A second meson configure of the project (plugin only), about 10 s.
 if build_gst

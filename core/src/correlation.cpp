@@ -75,7 +75,7 @@ void CorrelationFilter::update(const FeatureMap &features, double rate)
     update(spectra, rate);
 }
 
-CHT_VECTOR_CLONES void CorrelationFilter::update(const Spectra &spectra, double rate)
+CHT_VECTOR_CLONES_AVX2 void CorrelationFilter::update(const Spectra &spectra, double rate)
 {
     const std::size_t plane = label_.size();
     const float r = static_cast<float>(rate);
