@@ -285,7 +285,67 @@ std::uint16_t ColorQuantizer::indexOf(std::uint8_t c1, std::uint8_t c2, std::uin
     return DirectIndex{8 - colorBits_, colorBits_}(c1, c2, c3);
 }
 
+void IndexMap::buildRuns()
+{
+    const int w = region_.width, h = std::max(region_.height, 0);
+    const std::size_t n = data_.size();
+    rowRunOf_.resize(n);
+    columnRunOf_.resize(n);
+    if (n == 0)
+        return;
+    // Each row's list at y (w + 1), each column's at x (h + 1): room for a run at every pixel
+    // and the closing entry. A run begins where the colour differs from the pixel before it
+    // along the line. Branch-free (a new run is a coin toss at k = 4): every pixel writes its
+    // position into the entry after its run's, which the next run or the closing entry
+    // overwrites.
+    rowStarts_.resize(static_cast<std::size_t>(h) * (w + 1));
+    for (int y = 0; y < h; ++y) {
+        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
+        std::uint32_t *of = rowRunOf_.data() + static_cast<std::size_t>(y) * w;
+        const std::uint32_t base = static_cast<std::uint32_t>(y) * (w + 1);
+        std::int32_t *starts = rowStarts_.data() + base;
+        starts[0] = 0;
+        of[0] = base;
+        std::uint32_t run = 0;
+        for (int x = 1; x < w; ++x) {
+            const std::uint32_t fresh = row[x] != row[x - 1];
+            run += fresh;
+            starts[run + 1 - fresh] = x; // inside a run: the entry the next one overwrites
+            of[x] = base + run;
+        }
+        starts[run + 1] = w;
+    }
+    columnStarts_.resize(static_cast<std::size_t>(w) * (h + 1));
+    // Down the columns, read row by row (a column at a time would touch a cache line per pixel).
+    std::vector<std::uint32_t> &run = columnScratch_;
+    run.resize(static_cast<std::size_t>(w));
+    for (int x = 0; x < w; ++x) {
+        run[x] = static_cast<std::uint32_t>(x) * (h + 1);
+        columnStarts_[run[x]] = 0;
+        columnRunOf_[x] = run[x];
+    }
+    for (int y = 1; y < h; ++y) {
+        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
+        std::uint32_t *of = columnRunOf_.data() + static_cast<std::size_t>(y) * w;
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t fresh = row[x] != row[x - w];
+            const std::uint32_t r = run[x] + fresh;
+            columnStarts_[r + 1 - fresh] = y;
+            run[x] = r;
+            of[x] = r;
+        }
+    }
+    for (int x = 0; x < w; ++x)
+        columnStarts_[run[x] + 1] = h;
+}
+
 void ColorQuantizer::quantize(const ImageView &image, const Box &region, IndexMap *out) const
+{
+    fill(image, region, out);
+    out->buildRuns();
+}
+
+void ColorQuantizer::fill(const ImageView &image, const Box &region, IndexMap *out) const
 {
     const Box clipped = intersect(region, image.bounds());
     out->region_ = clipped;
@@ -362,6 +422,7 @@ void ColorQuantizer::quantizeSubsampled(
             *dst++ = indexOf(c1, c2, c3);
         }
     }
+    out->buildRuns();
 }
 
 void FrameIndexMap::make(const ImageView &image, const ColorQuantizer &quantizer)

@@ -48,6 +48,14 @@ namespace
 // before, removing lowers it exactly when H_X(i) <= H_T(i) before. Each colour keeps
 // room = H_T(i) - H_X(i) next to its weight in one 8-byte slot, so the hot loop touches one
 // 32 KiB array for k = 4 (it fits the L1 cache) instead of three.
+//
+// Pixels move in and out by runs of one colour (IndexMap's runs along the line): a run of
+// r pixels of colour i is one update of i's slot, with the merit changed by what the r single
+// pixels would have changed it by (below). Neighbouring pixels often share a colour (vtest.avi
+// at k = 4: 65 % along the rows, 55 % down the columns), so a line of 40 pixels is about 14
+// updates, and consecutive updates touch different slots: one pixel at a time, a run was a
+// chain of loads and stores on one slot, each waiting for the one before. The runs are listed
+// per line in the map, so the loop over them does not wait on a load for where the next begins.
 class SlidingMerit
 {
 public:
@@ -67,27 +75,18 @@ public:
     SlidingMerit &operator=(const SlidingMerit &) = delete;
     std::int64_t value() const { return merit_; }
 
-    void addRow(int x, int y, int width)
-    {
-        const std::uint16_t *p = map_.ptr(x, y);
-        for (int i = 0; i < width; ++i)
-            add(p[i]);
-    }
-
     // The window of width x height at (x, y), built from nothing. A window already placed is
     // emptied by taking its own pixels out again (as many updates as building it), not by
     // resetting every colour's slot: at k = 6 there are 2^18 of them.
     void place(int x, int y, int width, int height)
     {
-        if (placed_)
-            for (int r = 0; r < height_; ++r) {
-                const std::uint16_t *p = map_.ptr(x_, y_ + r);
-                for (int i = 0; i < width_; ++i)
-                    remove(p[i]);
-            }
+        if (placed_ && width_ > 0)
+            for (int r = 0; r < height_; ++r)
+                along<false>(Line::Row, x_, y_ + r, width_);
         placed_ = true;
-        for (int r = 0; r < height; ++r)
-            addRow(x, y + r, width);
+        if (width > 0)
+            for (int r = 0; r < height; ++r)
+                along<true>(Line::Row, x, y + r, width);
         x_ = x;
         y_ = y;
         width_ = width;
@@ -115,22 +114,22 @@ public:
         return slideCost;
     }
     // The line that leaves and the line that enters on one step along x (a column: one pixel
-    // right, dir = 1, or left, -1) or y (a row: down or up), pixel by pixel `step` apart; the
+    // right, dir = 1, or left, -1) or y (a row: down or up), each from its first pixel; the
     // window moves.
     struct Line {
-        const std::uint16_t *out, *in;
-        int count, step;
+        enum Kind { Row, Column } kind;
+        int outX, outY, inX, inY, count;
     };
     Line advance(bool alongX, int dir)
     {
         Line l;
         if (alongX) {
-            l = Line{map_.ptr(dir > 0 ? x_ : x_ + width_ - 1, y_),
-                map_.ptr(dir > 0 ? x_ + width_ : x_ - 1, y_), height_, map_.stride()};
+            l = Line{Line::Column, dir > 0 ? x_ : x_ + width_ - 1, y_,
+                dir > 0 ? x_ + width_ : x_ - 1, y_, height_};
             x_ += dir;
         } else {
-            l = Line{map_.ptr(x_, dir > 0 ? y_ : y_ + height_ - 1),
-                map_.ptr(x_, dir > 0 ? y_ + height_ : y_ - 1), width_, 1};
+            l = Line{Line::Row, x_, dir > 0 ? y_ : y_ + height_ - 1, x_,
+                dir > 0 ? y_ + height_ : y_ - 1, width_};
             y_ += dir;
         }
         return l;
@@ -138,37 +137,49 @@ public:
     void stepX(int dir) { slide(advance(true, dir)); }
     void stepY(int dir) { slide(advance(false, dir)); }
 
-    // One step of the window: the line `out` leaves and the line `in` enters, pixel by pixel.
-    // A pair of the same colour is removed and added like any other (the slot and the merit end
-    // as they were): skipping it took a branch that mispredicted often enough to cost more than
-    // it saved (vtest.avi's 100 targets, one thread: 116 -> 112 ms a frame, best of four).
+    // One step of the window: the line `out` leaves and the line `in` enters.
     void slide(const Line &l)
     {
-        const std::uint16_t *out = l.out, *in = l.in;
-        for (int i = 0; i < l.count; ++i, out += l.step, in += l.step) {
-            const std::uint16_t o = *out, n = *in;
-            remove(o);
-            add(n);
-        }
+        if (l.count <= 0)
+            return;
+        along<false>(l.kind, l.outX, l.outY, l.count);
+        along<true>(l.kind, l.inX, l.inY, l.count);
     }
-
-    // One step of two windows at once (each its own histogram, any sizes), pixel by pixel in
-    // one loop: the two windows' updates do not depend on each other, so the processor
-    // overlaps them. Both move the same way; the result is that of stepping each alone.
-    friend void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir);
 
 private:
     struct Slot {
         std::int32_t room; // H_T(i) - H_X(i)
         std::int32_t weight; // w(i) in fixed point; w_max <= kMaxWMax keeps it in range
     };
-    // What one pixel of the slot's colour entering (leaving) the window adds to (takes from)
-    // the merit. Branch-free: whether room was left is data-dependent and mispredicts half the
-    // time.
-    static std::int64_t added(Slot &s) { return s.room-- > 0 ? s.weight : 0; }
-    static std::int64_t removed(Slot &s) { return ++s.room > 0 ? s.weight : 0; }
-    void add(std::uint16_t i) { merit_ += added(slots_[i]); }
-    void remove(std::uint16_t i) { merit_ -= removed(slots_[i]); }
+
+    // Adds (Adding) or removes the `count` pixels of the row or column from (x, y), run by run.
+    // Of r pixels of colour i added one at a time with room R before, those that raise the
+    // merit find room R, R - 1, ..., R - r + 1 > 0: clamp(R, 0, r) of them. Removed one at a
+    // time, those that lower it leave room R + 1, ..., R + r > 0: clamp(R + r, 0, r).
+    // Branch-free: whether room is left is data-dependent.
+    template <bool Adding> void along(Line::Kind kind, int x, int y, int count)
+    {
+        Slot *slots = slots_.data();
+        std::int64_t merit = merit_;
+        auto update = [&](std::uint16_t colour, int length) {
+            Slot &s = slots[colour];
+            const std::int32_t r = length;
+            if (Adding) {
+                const std::int32_t room = s.room;
+                s.room = room - r;
+                merit += static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
+            } else {
+                const std::int32_t room = s.room + r;
+                s.room = room;
+                merit -= static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
+            }
+        };
+        if (kind == Line::Row)
+            map_.rowRuns(x, y, count, update);
+        else
+            map_.columnRuns(x, y, count, update);
+        merit_ = merit;
+    }
 
     // The slot arrays (32 KiB at k = 4) are kept per thread and lent to each window, so that the
     // many windows of a frame (several per target) allocate nothing.
@@ -196,28 +207,11 @@ private:
     bool placed_ = false;
 };
 
+// One step of two windows (each its own histogram, any sizes), both moving the same way.
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
-    // The lines are `step` apart in both windows; where one window's line is longer, its tail
-    // is moved alone.
-    const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
-    const int both = std::min(la.count, lb.count);
-    const std::uint16_t *ao = la.out, *ai = la.in, *bo = lb.out, *bi = lb.in;
-    // The merits and slot arrays in locals: as members they were loaded and stored on every
-    // update (a and b might have been one window as far as the compiler knew).
-    SlidingMerit::Slot *sa = a.slots_.data(), *sb = b.slots_.data();
-    std::int64_t ma = a.merit_, mb = b.merit_;
-    for (int i = 0; i < both; ++i, ao += la.step, ai += la.step, bo += lb.step, bi += lb.step) {
-        const std::uint16_t o = *ao, n = *ai, p = *bo, q = *bi;
-        ma -= SlidingMerit::removed(sa[o]);
-        ma += SlidingMerit::added(sa[n]);
-        mb -= SlidingMerit::removed(sb[p]);
-        mb += SlidingMerit::added(sb[q]);
-    }
-    a.merit_ = ma;
-    b.merit_ = mb;
-    a.slide(SlidingMerit::Line{ao, ai, la.count - both, la.step});
-    b.slide(SlidingMerit::Line{bo, bi, lb.count - both, lb.step});
+    a.slide(a.advance(alongX, dir));
+    b.slide(b.advance(alongX, dir));
 }
 
 // Moves two placed windows by the same offset (dx, dy), line by line side by side.

@@ -2,6 +2,8 @@
 // Colour reduction (eq. 3), colour index (eq. 5) and the quantizer for every format.
 #include <gtest/gtest.h>
 
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "colorhisttrack/quantize.h"
@@ -140,4 +142,93 @@ TEST(Quantizer, RegionIsClippedToTheImage)
     g.quantize(ImageView::packed(PixelFormat::GRAY8, grey, 3, 3, 3), Box{-5, 1, 20, 20}, &map);
     EXPECT_EQ(map.region(), (Box{0, 1, 3, 2}));
     EXPECT_EQ(map.at(2, 2), 9);
+}
+
+namespace
+{
+using Runs = std::vector<std::pair<int, int>>; // (index, length)
+Runs rowRunsOf(const IndexMap &map, int x, int y, int count)
+{
+    Runs out;
+    map.rowRuns(x, y, count, [&](std::uint16_t i, int n) { out.emplace_back(i, n); });
+    return out;
+}
+Runs columnRunsOf(const IndexMap &map, int x, int y, int count)
+{
+    Runs out;
+    map.columnRuns(x, y, count, [&](std::uint16_t i, int n) { out.emplace_back(i, n); });
+    return out;
+}
+} // namespace
+
+TEST(IndexMapRuns, HandComputedInARegionOffTheOrigin)
+{
+    // Grey k = 8 (the index is the value); the map covers x 1..4 of a 5x3 image:
+    //   1 | 1 2 2 2
+    //   1 | 3 3 2 2
+    //   4 | 3 3 3 2
+    const std::uint8_t grey[15] = {1, 1, 2, 2, 2, 1, 3, 3, 2, 2, 4, 3, 3, 3, 2};
+    ColorQuantizer g(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+    IndexMap map;
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, grey, 5, 5, 3), Box{1, 0, 4, 3}, &map);
+    EXPECT_EQ(rowRunsOf(map, 1, 0, 4), (Runs{{1, 1}, {2, 3}}));
+    EXPECT_EQ(rowRunsOf(map, 2, 0, 2), (Runs{{2, 2}})); // a run cut at both ends
+    EXPECT_EQ(rowRunsOf(map, 2, 1, 3), (Runs{{3, 1}, {2, 2}}));
+    EXPECT_EQ(rowRunsOf(map, 4, 2, 1), (Runs{{2, 1}}));
+    EXPECT_EQ(rowRunsOf(map, 1, 2, 4), (Runs{{3, 3}, {2, 1}}));
+    EXPECT_EQ(columnRunsOf(map, 2, 0, 3), (Runs{{2, 1}, {3, 2}}));
+    EXPECT_EQ(columnRunsOf(map, 2, 1, 2), (Runs{{3, 2}}));
+    EXPECT_EQ(columnRunsOf(map, 4, 0, 3), (Runs{{2, 3}}));
+    EXPECT_EQ(columnRunsOf(map, 1, 1, 2), (Runs{{3, 2}}));
+    EXPECT_EQ(columnRunsOf(map, 3, 0, 2), (Runs{{2, 2}}));
+}
+
+TEST(IndexMapRuns, EverySegmentReadsItsPixelsInOrder)
+{
+    // Random maps of few colours (long runs) and of many, every row and column segment: the
+    // runs, expanded, are the segment's pixels one by one, and no two neighbouring runs share
+    // an index.
+    std::mt19937 rng(20261220);
+    for (int iter = 0; iter < 40; ++iter) {
+        const int w = 1 + static_cast<int>(rng() % 23), h = 1 + static_cast<int>(rng() % 19);
+        const int levels = iter % 2 == 0 ? 2 : 200;
+        std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) * h);
+        for (auto &v : grey)
+            v = static_cast<std::uint8_t>(rng() % levels);
+        ColorQuantizer g(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+        IndexMap map;
+        g.quantize(
+            ImageView::packed(PixelFormat::GRAY8, grey.data(), w, w, h), Box{0, 0, w, h}, &map);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                for (int n = 1; x + n <= w; ++n) {
+                    std::vector<int> got, want;
+                    const Runs runs = rowRunsOf(map, x, y, n);
+                    for (std::size_t r = 0; r < runs.size(); ++r) {
+                        ASSERT_GT(runs[r].second, 0);
+                        if (r > 0) {
+                            ASSERT_NE(runs[r].first, runs[r - 1].first);
+                        }
+                        got.insert(got.end(), runs[r].second, runs[r].first);
+                    }
+                    for (int i = 0; i < n; ++i)
+                        want.push_back(map.at(x + i, y));
+                    ASSERT_EQ(got, want) << "row " << y << " from " << x << ", " << n;
+                }
+                for (int n = 1; y + n <= h; ++n) {
+                    std::vector<int> got, want;
+                    const Runs runs = columnRunsOf(map, x, y, n);
+                    for (std::size_t r = 0; r < runs.size(); ++r) {
+                        ASSERT_GT(runs[r].second, 0);
+                        if (r > 0) {
+                            ASSERT_NE(runs[r].first, runs[r - 1].first);
+                        }
+                        got.insert(got.end(), runs[r].second, runs[r].first);
+                    }
+                    for (int i = 0; i < n; ++i)
+                        want.push_back(map.at(x, y + i));
+                    ASSERT_EQ(got, want) << "column " << x << " from " << y << ", " << n;
+                }
+            }
+    }
 }

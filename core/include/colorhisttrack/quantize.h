@@ -2,6 +2,7 @@
 // Colour reduction f (paper eq. 3) and the colour index p (eq. 5), for every supported format.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -58,10 +59,52 @@ public:
     }
     int stride() const { return region_.width; }
 
+    // The runs of one colour along the row segment [x, x + count) at y (rowRuns) or the column
+    // segment [y, y + count) at x (columnRuns), in order: f(index, length) for each, the
+    // lengths adding up to count. The segment must lie inside region() and count be > 0.
+    // The search's sliding windows move a whole run in or out of a window with one update.
+    template <class F> void rowRuns(int x, int y, int count, F f) const
+    {
+        const std::size_t at = offset(x, y);
+        runsOf(data_.data() + (at - (x - region_.x)), 1, x - region_.x, count, rowRunOf_[at],
+            rowStarts_.data(), f);
+    }
+    template <class F> void columnRuns(int x, int y, int count, F f) const
+    {
+        const std::size_t at = offset(x, y);
+        runsOf(data_.data() + (x - region_.x), static_cast<std::size_t>(region_.width),
+            y - region_.y, count, columnRunOf_[at], columnStarts_.data(), f);
+    }
+
 private:
     friend class ColorQuantizer;
+    std::size_t offset(int x, int y) const
+    {
+        return static_cast<std::size_t>(y - region_.y) * region_.width + (x - region_.x);
+    }
+    // A line's runs: starts[run] is where each begins along the line (first its pixel's own),
+    // the next line's list following after one entry holding the line's length; `line` is the
+    // line's first pixel, `step` apart; [from, from + count) the segment along it.
+    template <class F>
+    static void runsOf(const std::uint16_t *line, std::size_t step, int from, int count,
+        std::uint32_t run, const std::int32_t *starts, F f)
+    {
+        const int end = from + count;
+        int pos = from;
+        while (pos < end) {
+            const int next = std::min(starts[run + 1], end);
+            f(line[static_cast<std::size_t>(pos) * step], next - pos);
+            pos = next;
+            ++run;
+        }
+    }
+    void buildRuns();
     Box region_;
     std::vector<std::uint16_t> data_;
+    // Per pixel the run it lies in, along its row and along its column; the runs' starts.
+    std::vector<std::uint32_t> rowRunOf_, columnRunOf_;
+    std::vector<std::int32_t> rowStarts_, columnStarts_;
+    std::vector<std::uint32_t> columnScratch_; // buildRuns' columns' current runs
 };
 
 // Maps pixels of one format to colour indices in one colour space with k bits per channel.
@@ -98,6 +141,8 @@ public:
         const ImageView &image, const Box &region, int step, IndexMap *out) const;
 
 private:
+    void fill(const ImageView &image, const Box &region, IndexMap *out) const;
+
     PixelFormat format_;
     ColorSpace space_;
     int colorBits_;
