@@ -289,10 +289,27 @@ void IndexMap::buildRuns()
 {
     const int w = region_.width, h = std::max(region_.height, 0);
     const std::size_t n = data_.size();
-    rowRunOf_.resize(n);
-    columnRunOf_.resize(n);
+    runsPay_ = false;
     if (n == 0)
         return;
+    // First the count of runs over the rows and the columns (a vectorised pass), then the lists
+    // only where they pay: at most one run in two of the 2n pixels of the rows and columns.
+    std::size_t runs = static_cast<std::size_t>(h) + static_cast<std::size_t>(w);
+    for (int y = 0; y < h; ++y) {
+        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
+        unsigned fresh = 0;
+        for (int x = 1; x < w; ++x)
+            fresh += row[x] != row[x - 1];
+        if (y > 0)
+            for (int x = 0; x < w; ++x)
+                fresh += row[x] != row[x - w];
+        runs += fresh;
+    }
+    runsPay_ = runs <= n;
+    if (!runsPay_)
+        return;
+    rowRunOf_.resize(n);
+    columnRunOf_.resize(n);
     // Each row's list at y (w + 1), each column's at x (h + 1): room for a run at every pixel
     // and the closing entry. A run begins where the colour differs from the pixel before it
     // along the line. Branch-free (a new run is a coin toss at k = 4): every pixel writes its

@@ -142,15 +142,39 @@ public:
     {
         if (l.count <= 0)
             return;
+        if (!map_.runsPay()) {
+            pixelsOf(l, [&](std::uint16_t o, std::uint16_t n) {
+                merit_ -= removed(slots_[o]);
+                merit_ += added(slots_[n]);
+            });
+            return;
+        }
         along<false>(l.kind, l.outX, l.outY, l.count);
         along<true>(l.kind, l.inX, l.inY, l.count);
     }
+    // The pairs of pixels (leaving, entering) of a step's lines, in order.
+    template <class F> void pixelsOf(const Line &l, F f) const
+    {
+        const std::uint16_t *out = map_.ptr(l.outX, l.outY), *in = map_.ptr(l.inX, l.inY);
+        const std::ptrdiff_t step = l.kind == Line::Row ? 1 : map_.stride();
+        for (int i = 0; i < l.count; ++i, out += step, in += step)
+            f(*out, *in);
+    }
+
+    // One step of two windows on one map (each its own histogram, any sizes), both moving
+    // the same way; the result is that of stepping each alone.
+    friend void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir);
 
 private:
     struct Slot {
         std::int32_t room; // H_T(i) - H_X(i)
         std::int32_t weight; // w(i) in fixed point; w_max <= kMaxWMax keeps it in range
     };
+    // What one pixel of the slot's colour entering (leaving) the window adds to (takes from)
+    // the merit. Branch-free: whether room was left is data-dependent and mispredicts half the
+    // time.
+    static std::int64_t added(Slot &s) { return s.room-- > 0 ? s.weight : 0; }
+    static std::int64_t removed(Slot &s) { return ++s.room > 0 ? s.weight : 0; }
 
     // Adds (Adding) or removes the `count` pixels of the row or column from (x, y), run by run.
     // Of r pixels of colour i added one at a time with room R before, those that raise the
@@ -174,10 +198,27 @@ private:
                 merit -= static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
             }
         };
-        if (kind == Line::Row)
+        // Where most pixels begin a run of their own (a noisy or textured map), one update per
+        // pixel without the run's bookkeeping is cheaper: the generated crowd (32 % of
+        // neighbours alike) took 124 ms a frame pixel by pixel, 157 by runs, and choosing line
+        // by line mispredicted too often (148). So the map decides once. The same merit either
+        // way.
+        const bool row = kind == Line::Row;
+        if (!map_.runsPay()) {
+            const std::uint16_t *p = map_.ptr(x, y);
+            const std::ptrdiff_t step = row ? 1 : map_.stride();
+            for (int i = 0; i < count; ++i, p += step) {
+                Slot &s = slots[*p];
+                if (Adding)
+                    merit += s.room-- > 0 ? s.weight : 0;
+                else
+                    merit -= ++s.room > 0 ? s.weight : 0;
+            }
+        } else if (row) {
             map_.rowRuns(x, y, count, update);
-        else
+        } else {
             map_.columnRuns(x, y, count, update);
+        }
         merit_ = merit;
     }
 
@@ -207,11 +248,40 @@ private:
     bool placed_ = false;
 };
 
-// One step of two windows (each its own histogram, any sizes), both moving the same way.
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
-    a.slide(a.advance(alongX, dir));
-    b.slide(b.advance(alongX, dir));
+    const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
+    if (&a.map_ != &b.map_ || a.map_.runsPay() || la.count <= 0 || lb.count <= 0) {
+        a.slide(la);
+        b.slide(lb);
+        return;
+    }
+    // Pixel by pixel, the two windows' updates in one loop: they do not depend on each other,
+    // so the processor overlaps them. Where one window's line is longer, its tail is moved alone.
+    const int both = std::min(la.count, lb.count);
+    const std::ptrdiff_t step = la.kind == SlidingMerit::Line::Row ? 1 : a.map_.stride();
+    const std::uint16_t *ao = a.map_.ptr(la.outX, la.outY), *ai = a.map_.ptr(la.inX, la.inY);
+    const std::uint16_t *bo = a.map_.ptr(lb.outX, lb.outY), *bi = a.map_.ptr(lb.inX, lb.inY);
+    // The merits and slot arrays in locals: as members they were loaded and stored on every
+    // update (a and b might have been one window as far as the compiler knew).
+    SlidingMerit::Slot *sa = a.slots_.data(), *sb = b.slots_.data();
+    std::int64_t ma = a.merit_, mb = b.merit_;
+    for (int i = 0; i < both; ++i, ao += step, ai += step, bo += step, bi += step) {
+        ma -= SlidingMerit::removed(sa[*ao]);
+        ma += SlidingMerit::added(sa[*ai]);
+        mb -= SlidingMerit::removed(sb[*bo]);
+        mb += SlidingMerit::added(sb[*bi]);
+    }
+    for (int i = both; i < la.count; ++i, ao += step, ai += step) {
+        ma -= SlidingMerit::removed(sa[*ao]);
+        ma += SlidingMerit::added(sa[*ai]);
+    }
+    for (int i = both; i < lb.count; ++i, bo += step, bi += step) {
+        mb -= SlidingMerit::removed(sb[*bo]);
+        mb += SlidingMerit::added(sb[*bi]);
+    }
+    a.merit_ = ma;
+    b.merit_ = mb;
 }
 
 // Moves two placed windows by the same offset (dx, dy), line by line side by side.

@@ -163,42 +163,75 @@ Runs columnRunsOf(const IndexMap &map, int x, int y, int count)
 
 TEST(IndexMapRuns, HandComputedInARegionOffTheOrigin)
 {
-    // Grey k = 8 (the index is the value); the map covers x 1..4 of a 5x3 image:
-    //   1 | 1 2 2 2
-    //   1 | 3 3 2 2
-    //   4 | 3 3 3 2
-    const std::uint8_t grey[15] = {1, 1, 2, 2, 2, 1, 3, 3, 2, 2, 4, 3, 3, 3, 2};
+    // Grey k = 8 (the index is the value); the map covers x 1..6 of a 7x3 image:
+    //   9 | 1 1 2 2 2 2
+    //   9 | 1 3 3 2 2 2
+    //   9 | 3 3 3 3 2 2
+    // 7 runs along the rows and 10 down the columns for 18 pixels: they pay (at most 18).
+    const std::uint8_t grey[21] = {9, 1, 1, 2, 2, 2, 2, 9, 1, 3, 3, 2, 2, 2, 9, 3, 3, 3, 3, 2, 2};
     ColorQuantizer g(PixelFormat::GRAY8, 8, ColorSpace::RGB);
     IndexMap map;
-    g.quantize(ImageView::packed(PixelFormat::GRAY8, grey, 5, 5, 3), Box{1, 0, 4, 3}, &map);
-    EXPECT_EQ(rowRunsOf(map, 1, 0, 4), (Runs{{1, 1}, {2, 3}}));
-    EXPECT_EQ(rowRunsOf(map, 2, 0, 2), (Runs{{2, 2}})); // a run cut at both ends
-    EXPECT_EQ(rowRunsOf(map, 2, 1, 3), (Runs{{3, 1}, {2, 2}}));
-    EXPECT_EQ(rowRunsOf(map, 4, 2, 1), (Runs{{2, 1}}));
-    EXPECT_EQ(rowRunsOf(map, 1, 2, 4), (Runs{{3, 3}, {2, 1}}));
-    EXPECT_EQ(columnRunsOf(map, 2, 0, 3), (Runs{{2, 1}, {3, 2}}));
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, grey, 7, 7, 3), Box{1, 0, 6, 3}, &map);
+    ASSERT_TRUE(map.runsPay());
+    EXPECT_EQ(rowRunsOf(map, 1, 0, 6), (Runs{{1, 2}, {2, 4}}));
+    EXPECT_EQ(rowRunsOf(map, 2, 0, 2), (Runs{{1, 1}, {2, 1}}));
+    EXPECT_EQ(rowRunsOf(map, 3, 0, 3), (Runs{{2, 3}})); // a run cut at both ends
+    EXPECT_EQ(rowRunsOf(map, 1, 1, 6), (Runs{{1, 1}, {3, 2}, {2, 3}}));
+    EXPECT_EQ(rowRunsOf(map, 3, 1, 2), (Runs{{3, 1}, {2, 1}}));
+    EXPECT_EQ(rowRunsOf(map, 1, 2, 6), (Runs{{3, 4}, {2, 2}}));
+    EXPECT_EQ(rowRunsOf(map, 6, 2, 1), (Runs{{2, 1}}));
+    EXPECT_EQ(columnRunsOf(map, 1, 0, 3), (Runs{{1, 2}, {3, 1}}));
+    EXPECT_EQ(columnRunsOf(map, 2, 0, 3), (Runs{{1, 1}, {3, 2}}));
     EXPECT_EQ(columnRunsOf(map, 2, 1, 2), (Runs{{3, 2}}));
-    EXPECT_EQ(columnRunsOf(map, 4, 0, 3), (Runs{{2, 3}}));
-    EXPECT_EQ(columnRunsOf(map, 1, 1, 2), (Runs{{3, 2}}));
-    EXPECT_EQ(columnRunsOf(map, 3, 0, 2), (Runs{{2, 2}}));
+    EXPECT_EQ(columnRunsOf(map, 4, 0, 3), (Runs{{2, 2}, {3, 1}}));
+    EXPECT_EQ(columnRunsOf(map, 6, 0, 3), (Runs{{2, 3}}));
+    EXPECT_EQ(columnRunsOf(map, 5, 1, 1), (Runs{{2, 1}}));
+}
+
+TEST(IndexMapRuns, PayOnlyWhereAtMostOnePixelInTwoBeginsARun)
+{
+    // 4x1 "1 1 2 2": 2 runs along the row and 4 down the columns for 4 pixels: no. 4x2, both
+    // rows "1 1 2 2": 4 + 4 runs for 8 pixels: yes. Noise: no.
+    ColorQuantizer g(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+    IndexMap map;
+    const std::uint8_t two[8] = {1, 1, 2, 2, 1, 1, 2, 2};
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, two, 4, 4, 1), Box{0, 0, 4, 1}, &map);
+    EXPECT_FALSE(map.runsPay());
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, two, 4, 4, 2), Box{0, 0, 4, 2}, &map);
+    EXPECT_TRUE(map.runsPay());
+    std::mt19937 rng(3);
+    std::vector<std::uint8_t> noise(64 * 64);
+    for (auto &v : noise)
+        v = static_cast<std::uint8_t>(rng());
+    g.quantize(
+        ImageView::packed(PixelFormat::GRAY8, noise.data(), 64, 64, 64), Box{0, 0, 64, 64}, &map);
+    EXPECT_FALSE(map.runsPay());
 }
 
 TEST(IndexMapRuns, EverySegmentReadsItsPixelsInOrder)
 {
-    // Random maps of few colours (long runs) and of many, every row and column segment: the
-    // runs, expanded, are the segment's pixels one by one, and no two neighbouring runs share
-    // an index.
+    // Random maps of blocks of one colour (where runs pay), of few and of many colours, every
+    // row and column segment: the runs, expanded, are the segment's pixels one by one, and no
+    // two neighbouring runs share an index.
     std::mt19937 rng(20261220);
-    for (int iter = 0; iter < 40; ++iter) {
+    int tried = 0;
+    for (int iter = 0; iter < 60; ++iter) {
         const int w = 1 + static_cast<int>(rng() % 23), h = 1 + static_cast<int>(rng() % 19);
         const int levels = iter % 2 == 0 ? 2 : 200;
+        const int block = 2 + iter % 4;
         std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) * h);
-        for (auto &v : grey)
-            v = static_cast<std::uint8_t>(rng() % levels);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                grey[static_cast<std::size_t>(y) * w + x] = x % block == 0 && y % block == 0
+                    ? static_cast<std::uint8_t>(rng() % levels)
+                    : grey[static_cast<std::size_t>(y - y % block) * w + (x - x % block)];
         ColorQuantizer g(PixelFormat::GRAY8, 8, ColorSpace::RGB);
         IndexMap map;
         g.quantize(
             ImageView::packed(PixelFormat::GRAY8, grey.data(), w, w, h), Box{0, 0, w, h}, &map);
+        if (!map.runsPay())
+            continue; // (a map of one line: each pixel of the other axis is a run of its own)
+        ++tried;
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 for (int n = 1; x + n <= w; ++n) {
@@ -231,4 +264,5 @@ TEST(IndexMapRuns, EverySegmentReadsItsPixelsInOrder)
                 }
             }
     }
+    EXPECT_GT(tried, 40);
 }

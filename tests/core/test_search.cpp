@@ -25,13 +25,24 @@ struct Image {
 };
 
 // Random image with `levels` distinct values per channel, so that colours repeat and ties occur.
-Image randomImage(std::mt19937 &rng, int width, int height, int channels, int levels)
+// Random levels per pixel, or (block > 1) per block x block cell: runs of one colour, so that
+// the map's runs pay and the windows move by runs (IndexMap::runsPay).
+Image randomImage(std::mt19937 &rng, int width, int height, int channels, int levels, int block = 1)
 {
     Image img{width, height, channels, {}};
     img.pixels.resize(static_cast<std::size_t>(width) * height * channels);
     std::uniform_int_distribution<int> level(0, levels - 1);
     for (auto &p : img.pixels)
         p = static_cast<std::uint8_t>(level(rng) * (255 / std::max(1, levels - 1)));
+    if (block > 1)
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                for (int c = 0; c < channels; ++c)
+                    img.pixels[(static_cast<std::size_t>(y) * width + x) * channels + c]
+                        = img.pixels[(static_cast<std::size_t>(y - y % block) * width
+                                         + (x - x % block))
+                                * channels
+                            + c];
     return img;
 }
 
@@ -100,7 +111,9 @@ struct Case {
     int k;
 };
 
-void checkCase(const Case &c, const Histogram &target, const std::vector<std::int64_t> &weights)
+// Counts in *byRuns whether the search's map moved its windows by runs.
+void checkCase(const Case &c, const Histogram &target, const std::vector<std::int64_t> &weights,
+    int *byRuns = nullptr)
 {
     const ImageView view = c.image.view();
     ColorQuantizer q(view.format, c.k, ColorSpace::RGB);
@@ -133,6 +146,8 @@ void checkCase(const Case &c, const Histogram &target, const std::vector<std::in
         ASSERT_EQ(split.values, merits.values) << threads << " threads";
         ASSERT_EQ(split.columns(), merits.columns());
     }
+    if (byRuns)
+        *byRuns += map.runsPay();
 }
 
 } // namespace
@@ -140,14 +155,17 @@ void checkCase(const Case &c, const Histogram &target, const std::vector<std::in
 TEST(ExhaustiveSearch, MatchesBruteForceWithLearnedWeights)
 {
     std::mt19937 rng(20261214);
-    for (int iter = 0; iter < 120; ++iter) {
+    int byRuns = 0;
+    for (int iter = 0; iter < 180; ++iter) {
         const int channels = iter % 4 == 3 ? 1 : 3;
         const int width = 8 + static_cast<int>(rng() % 40);
         const int height = 8 + static_cast<int>(rng() % 40);
         const int k
             = channels == 1 ? 1 + static_cast<int>(rng() % 8) : 1 + static_cast<int>(rng() % 4);
-        Case c{
-            randomImage(rng, width, height, channels, 2 + static_cast<int>(rng() % 5)), {}, 0, k};
+        // A third of the images of single pixels, the rest of blocks of 2 to 4 (runs).
+        const int block = iter % 3 == 0 ? 1 : 2 + static_cast<int>(rng() % 3);
+        Case c{randomImage(rng, width, height, channels, 2 + static_cast<int>(rng() % 5), block),
+            {}, 0, k};
         const int bw = 1 + static_cast<int>(rng() % std::min(width, 20));
         const int bh = 1 + static_cast<int>(rng() % std::min(height, 20));
         // Every fourth box touches a border; radii up to beyond the image.
@@ -169,8 +187,11 @@ TEST(ExhaustiveSearch, MatchesBruteForceWithLearnedWeights)
         ModelHistograms h
             = computeModelHistograms(all, modelBox, b, c.image.view().bounds(), q.binCount());
         const auto w = toFixedWeights(computeWeights(h.target, h.background, k, channels, {}));
-        checkCase(c, h.target, w);
+        checkCase(c, h.target, w, &byRuns);
     }
+    // Both ways of moving the windows were checked against the plain merits.
+    EXPECT_GT(byRuns, 60);
+    EXPECT_LT(byRuns, 170);
 }
 
 TEST(ExhaustiveSearch, MatchesBruteForceWithManyTies)
@@ -329,11 +350,14 @@ void checkPruned(const IndexMap &map, const Box &box, int m, const Box &bounds,
 TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
 {
     std::mt19937 rng(20261220);
+    int byRuns = 0;
     for (int iter = 0; iter < 150; ++iter) {
         const int width = 10 + static_cast<int>(rng() % 50);
         const int height = 10 + static_cast<int>(rng() % 50);
         const int k = 1 + static_cast<int>(rng() % 3);
-        const Image img = randomImage(rng, width, height, 3, 2 + static_cast<int>(rng() % 4));
+        const int block = iter % 2 == 0 ? 1 : 2 + static_cast<int>(rng() % 4);
+        const Image img
+            = randomImage(rng, width, height, 3, 2 + static_cast<int>(rng() % 4), block);
         const int bw = 1 + static_cast<int>(rng() % std::min(width, 16));
         const int bh = 1 + static_cast<int>(rng() % std::min(height, 16));
         const Box box{static_cast<int>(rng() % (width - bw + 1)),
@@ -372,7 +396,19 @@ TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
         f.colorFloor = iter % 4 == 1 ? 0.0 : 0.5;
         f.block = 2 + static_cast<int>(rng() % 9);
         checkPruned(all, box, m, img.view().bounds(), h.target, w, f);
+        if (all.runsPay()) {
+            // Windows moved by runs on both sides above: the full map against the plain merits.
+            ++byRuns;
+            const MeritMap full = exhaustiveMeritMap(all, box, m, img.view().bounds(), h.target, w);
+            for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
+                for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
+                    ASSERT_EQ(full.at(dx, dy),
+                        meritFixed(w, h.target,
+                            plainHistogram(
+                                img, Box{box.x + dx, box.y + dy, box.width, box.height}, k)));
+        }
     }
+    EXPECT_GT(byRuns, 40);
 }
 
 TEST(BranchAndBound, ManyTiesAndFlatMaps)

@@ -61,8 +61,13 @@ public:
 
     // The runs of one colour along the row segment [x, x + count) at y (rowRuns) or the column
     // segment [y, y + count) at x (columnRuns), in order: f(index, length) for each, the
-    // lengths adding up to count. The segment must lie inside region() and count be > 0.
+    // lengths adding up to count. Only where runsPay(); the segment must lie inside region()
+    // and count be > 0.
     // The search's sliding windows move a whole run in or out of a window with one update.
+    // Whether moving pixels by runs pays on this map: at most one run per two pixels, over its
+    // rows and columns together (with more, one update per pixel is cheaper). Only then are
+    // the runs listed, and rowRuns and columnRuns may be called.
+    bool runsPay() const { return runsPay_; }
     template <class F> void rowRuns(int x, int y, int count, F f) const
     {
         const std::size_t at = offset(x, y);
@@ -105,6 +110,7 @@ private:
     std::vector<std::uint32_t> rowRunOf_, columnRunOf_;
     std::vector<std::int32_t> rowStarts_, columnStarts_;
     std::vector<std::uint32_t> columnScratch_; // buildRuns' columns' current runs
+    bool runsPay_ = false;
 };
 
 // Maps pixels of one format to colour indices in one colour space with k bits per channel.
