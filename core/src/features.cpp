@@ -331,11 +331,16 @@ CHT_VECTOR_CLONES void extractFeatures(
                 greyCells[cx] = g;
             }
         }
+        // The k-th pixel of every cell, then the next: each cell's sums take its pixels' votes
+        // in the pixels' order as before (a cell's pixels are consecutive), but one addition's
+        // cell is not the next one's, so it need not wait for the last store to that address
+        // (a cell's pixels mostly vote into the same bins, which chained the additions).
         float *cellsRow = out->data.data() + static_cast<std::size_t>(cy) * gw;
-        for (int i = 0; i < inner; ++i) {
-            cellsRow[o0[i]] += w0[i];
-            cellsRow[o1[i]] += w1[i];
-        }
+        for (int k = 0; k < cell; ++k)
+            for (int i = k; i < inner; i += cell) {
+                cellsRow[o0[i]] += w0[i];
+                cellsRow[o1[i]] += w1[i];
+            }
     }
     // Energy of each cell, then each cell's histogram over the energy of its 3x3 neighbourhood.
     std::vector<float> energy(plane, 0.0f);
