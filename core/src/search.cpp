@@ -143,10 +143,14 @@ public:
         if (l.count <= 0)
             return;
         if (!map_.runsPay()) {
+            // The merit and the slots in locals (as members: a load and a store per update).
+            Slot *slots = slots_.data();
+            std::int64_t merit = merit_;
             pixelsOf(l, [&](std::uint16_t o, std::uint16_t n) {
-                merit_ -= removed(slots_[o]);
-                merit_ += added(slots_[n]);
+                merit -= removed(slots[o]);
+                merit += added(slots[n]);
             });
+            merit_ = merit;
             return;
         }
         along<false>(l.kind, l.outX, l.outY, l.count);
@@ -173,8 +177,19 @@ private:
     // What one pixel of the slot's colour entering (leaving) the window adds to (takes from)
     // the merit. Branch-free: whether room was left is data-dependent and mispredicts half the
     // time.
-    static std::int64_t added(Slot &s) { return s.room-- > 0 ? s.weight : 0; }
-    static std::int64_t removed(Slot &s) { return ++s.room > 0 ? s.weight : 0; }
+    // (A mask, not ?: : GCC turned one of the selects of stepBoth's loop into a branch.)
+    static std::int64_t added(Slot &s)
+    {
+        const std::int32_t room = s.room;
+        s.room = room - 1;
+        return static_cast<std::int64_t>(s.weight) & -static_cast<std::int64_t>(room > 0);
+    }
+    static std::int64_t removed(Slot &s)
+    {
+        const std::int32_t room = s.room + 1;
+        s.room = room;
+        return static_cast<std::int64_t>(s.weight) & -static_cast<std::int64_t>(room > 0);
+    }
 
     // Adds (Adding) or removes the `count` pixels of the row or column from (x, y), run by run.
     // Of r pixels of colour i added one at a time with room R before, those that raise the
@@ -208,11 +223,10 @@ private:
             const std::uint16_t *p = map_.ptr(x, y);
             const std::ptrdiff_t step = row ? 1 : map_.stride();
             for (int i = 0; i < count; ++i, p += step) {
-                Slot &s = slots[*p];
                 if (Adding)
-                    merit += s.room-- > 0 ? s.weight : 0;
+                    merit += added(slots[*p]);
                 else
-                    merit -= ++s.room > 0 ? s.weight : 0;
+                    merit -= removed(slots[*p]);
             }
         } else if (row) {
             map_.rowRuns(x, y, count, update);
