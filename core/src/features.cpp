@@ -91,8 +91,28 @@ CHT_INLINE_INTO_CLONES void blendTaps(const float *__restrict l, const int *__re
         h[x] = l[x0[x]] * gx[x] + l[x1[x]] * fx[x];
 }
 
+// The patch's sample at column x of each row adds into lane x % kSumLanes, and its square into
+// the same lane of s2, the rows in order.
+constexpr int kSumLanes = 8;
+CHT_INLINE_INTO_CLONES void addIntoLanes(
+    const float *__restrict row, int n, double *__restrict s, double *__restrict s2)
+{
+    int x = 0;
+    for (; x + kSumLanes <= n; x += kSumLanes)
+        for (int j = 0; j < kSumLanes; ++j) {
+            const double v = row[x + j];
+            s[j] += v;
+            s2[j] += v * v;
+        }
+    for (int j = 0; x < n; ++x, ++j) {
+        const double v = row[x];
+        s[j] += v;
+        s2[j] += v * v;
+    }
+}
+
 // Bilinear resampling of the patch (with a one-pixel margin) into `grey`; returns sum and sum
-// of squares through the pointers.
+// of squares through the pointers (summed lane by lane, addIntoLanes).
 // Each output row blends two source rows that were first interpolated horizontally; a source
 // row's horizontal pass is computed once and kept, not once for every output row that reads it
 // (upsampled patches read each source row two or three times), with the same arithmetic as
@@ -156,7 +176,12 @@ CHT_INLINE_INTO_CLONES void resample(const Luma &luma, int width, int height, do
         }
         return h;
     };
-    double s = 0, s2 = 0;
+    // The sums in kSumLanes partial sums (addIntoLanes), the lanes added in order at the end:
+    // one sum in the plain order was a chain of dependent additions, one per sample, about a
+    // sixth of the extraction's time; the lanes are independent, so they stay in vector
+    // registers. (A defined order, not the plain one: the tests' plain extraction sums the same
+    // way.)
+    double s[kSumLanes] = {}, s2[kSumLanes] = {};
     for (int y = 0; y < ph; ++y) {
         const float *t = horizontal(sc.y0[y]);
         const float *b = horizontal(sc.y1[y]);
@@ -164,15 +189,14 @@ CHT_INLINE_INTO_CLONES void resample(const Luma &luma, int width, int height, do
         const float wy = sc.fy[y], vy = 1 - wy;
         for (int x = 0; x < pw; ++x)
             row[x] = t[x] * vy + b[x] * wy;
-        // The sums in the plain order (a vector sum would round differently).
-        for (int x = 0; x < pw; ++x) {
-            const float v = row[x];
-            s += v;
-            s2 += static_cast<double>(v) * v;
-        }
+        addIntoLanes(row, pw, s, s2);
     }
-    *sum = s;
-    *sumSq = s2;
+    *sum = 0;
+    *sumSq = 0;
+    for (int j = 0; j < kSumLanes; ++j) {
+        *sum += s[j];
+        *sumSq += s2[j];
+    }
 }
 
 } // namespace

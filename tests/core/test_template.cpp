@@ -244,8 +244,9 @@ TEST(Features, LumaCacheGivesTheSameFeatures)
 namespace
 {
 // The plain feature extraction that extractFeatures reorders (its form before the row cache,
-// the vote passes and the AVX2 clone): each sample's four pixels read and interpolated on
-// their own, one pixel's votes at a time. The luma formulas are extractFeatures' own.
+// the vote passes and the vector clones): each sample's four pixels read and interpolated on
+// their own, one pixel's votes at a time. The luma formulas are extractFeatures' own, and so
+// is the order of the sums for the mean and deviation (eight lanes).
 float referenceLuma(const ImageView &image, int x, int y)
 {
     const std::uint8_t *row = image.planes[0] + static_cast<std::size_t>(y) * image.strides[0];
@@ -265,7 +266,9 @@ FeatureMap referenceFeatures(const ImageView &image, const PatchGeometry &patch)
     const double left = patch.centerX - patch.width / 2.0;
     const double top = patch.centerY - patch.height / 2.0;
     std::vector<float> grey(static_cast<std::size_t>(pw) * ph);
-    double s = 0, s2 = 0;
+    // The mean and deviation's sums in eight lanes: sample x of each row into lane x % 8, the
+    // rows in order, the lanes added in order at the end.
+    double lane[8] = {}, laneSq[8] = {};
     for (int y = 0; y < ph; ++y) {
         const double sy = std::clamp(top + (y - 1 + 0.5) * stepY - 0.5, 0.0, image.height - 1.0);
         const int y0 = static_cast<int>(sy), y1 = std::min(y0 + 1, image.height - 1);
@@ -281,9 +284,14 @@ FeatureMap referenceFeatures(const ImageView &image, const PatchGeometry &patch)
                 = referenceLuma(image, x0, y1) * (1 - fx) + referenceLuma(image, x1, y1) * fx;
             const float v = t * (1 - fy) + b * fy;
             grey[static_cast<std::size_t>(y) * pw + x] = v;
-            s += v;
-            s2 += static_cast<double>(v) * v;
+            lane[x % 8] += v;
+            laneSq[x % 8] += static_cast<double>(v) * v;
         }
+    }
+    double s = 0, s2 = 0;
+    for (int j = 0; j < 8; ++j) {
+        s += lane[j];
+        s2 += laneSq[j];
     }
     const double n = static_cast<double>(pw) * ph, mean = s / n;
     const float scale
