@@ -367,11 +367,12 @@ CHT_VECTOR_CLONES void extractFeatures(
             }
     }
     // Energy of each cell, then each cell's histogram over the energy of its 3x3 neighbourhood.
-    std::vector<float> energy(plane, 0.0f);
+    static thread_local std::vector<float> energy, norm; // scratch, as above
+    energy.assign(plane, 0.0f);
     for (std::size_t i = 0; i < plane; ++i)
         for (int b = 0; b < kOrientationBins; ++b)
             energy[i] += out->data[b * plane + i] * out->data[b * plane + i];
-    std::vector<float> norm(plane);
+    norm.resize(plane);
     for (int y = 0; y < gh; ++y)
         for (int x = 0; x < gw; ++x) {
             float e = 0;
