@@ -70,7 +70,7 @@ void CorrelationFilter::init(const FeatureMap &features, double targetCellsW, do
 
 void CorrelationFilter::update(const FeatureMap &features, double rate)
 {
-    Spectra spectra;
+    static thread_local Spectra spectra; // scratch: no allocation per call
     transform(features, &spectra);
     update(spectra, rate);
 }

@@ -27,6 +27,7 @@ ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const Correlation
     Probe *probes = probes_;
     auto run = [&](std::size_t i) {
         Probe &p = probes[i];
+        p.factor = steps[i];
         p.geometry = unit;
         p.geometry.width = unit.width * (scale * steps[i]);
         p.geometry.height = unit.height * (scale * steps[i]);
@@ -71,6 +72,19 @@ ScaleEstimate ScaleEstimator::estimate(const ImageView &image, const Correlation
     }
     best.peak = bestPeak;
     return best;
+}
+
+void ScaleEstimator::adopt(double factor, PatchFeatures *stay)
+{
+    for (Probe &p : probes_)
+        if (p.factor == factor && factor != 1.0) {
+            stay->geometry = p.geometry;
+            std::swap(stay->features, p.features);
+            std::swap(stay->spectra, p.spectra);
+            stay->valid = true;
+            p.factor = 0.0; // given away: no second adoption of this frame's patch
+            return;
+        }
 }
 
 bool ScaleEstimator::fits(

@@ -689,6 +689,9 @@ void Tracker::stepScale(const ImageView &image)
     scale_ *= e.factor;
     sizeW_ *= e.factor;
     sizeH_ *= e.factor;
+    // Learning at the new size reads the probe of this frame at that size (its geometry is
+    // patchAt's at the new scale to the bit: the same product).
+    scaleEstimator_.adopt(e.factor, &stayPatch_);
 }
 
 void Tracker::adaptBordersTo(const ImageView &image)

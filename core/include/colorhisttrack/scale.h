@@ -55,6 +55,11 @@ public:
     // A size that changed is estimated again in the next frame.
     void changed(const ScaleParams &params) { framesSince_ = params.interval; }
 
+    // After the last estimate chose `factor` (!= 1) and the size was changed by it: that size's
+    // patch (of this frame) goes to `stay`, so that learning at the new size reads it rather
+    // than extracting it again.
+    void adopt(double factor, PatchFeatures *stay);
+
     // Whether a box of sizeW x sizeH resized by `factor` keeps at least the smallest size on
     // its shorter side and fits a frame of frameW x frameH.
     static bool fits(const ScaleParams &params, double sizeW, double sizeH, double factor,
@@ -70,6 +75,7 @@ private:
         CorrelationFilter::Spectra spectra;
         std::vector<float> response;
         double peak = 0.0;
+        double factor = 1.0; // the size over the current one
     };
     Probe probes_[3];
 };
