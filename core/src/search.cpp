@@ -191,6 +191,43 @@ private:
         return static_cast<std::int64_t>(s.weight) & -static_cast<std::int64_t>(room > 0);
     }
 
+    // A run of r pixels of one colour added to (Adding) or removed from the window: its slot's
+    // room and the change of the merit (see along). r = 0 changes nothing.
+    template <bool Adding> static std::int64_t moveRun(Slot &s, std::int32_t r)
+    {
+        if (Adding) {
+            const std::int32_t room = s.room;
+            s.room = room - r;
+            return static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
+        }
+        const std::int32_t room = s.room + r;
+        s.room = room;
+        return -static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
+    }
+
+    // The same line's runs moved in or out of two windows on one map, the first `shortCount`
+    // pixels for both, the rest (to `longCount`) for `longer` alone: one pass over the runs
+    // instead of two. Each run's share of the shorter line is clamp(shortCount - offset, 0, r).
+    template <bool Adding>
+    static void alongBoth(Line::Kind kind, int x, int y, int shortCount, int longCount,
+        SlidingMerit &shorter, SlidingMerit &longer)
+    {
+        Slot *ss = shorter.slots_.data(), *ls = longer.slots_.data();
+        std::int64_t ms = shorter.merit_, ml = longer.merit_;
+        int offset = 0;
+        auto update = [&](std::uint16_t colour, int length) {
+            ms += moveRun<Adding>(ss[colour], std::clamp(shortCount - offset, 0, length));
+            ml += moveRun<Adding>(ls[colour], length);
+            offset += length;
+        };
+        if (kind == Line::Row)
+            longer.map_.rowRuns(x, y, longCount, update);
+        else
+            longer.map_.columnRuns(x, y, longCount, update);
+        shorter.merit_ = ms;
+        longer.merit_ = ml;
+    }
+
     // Adds (Adding) or removes the `count` pixels of the row or column from (x, y), run by run.
     // Of r pixels of colour i added one at a time with room R before, those that raise the
     // merit find room R, R - 1, ..., R - r + 1 > 0: clamp(R, 0, r) of them. Removed one at a
@@ -201,17 +238,7 @@ private:
         Slot *slots = slots_.data();
         std::int64_t merit = merit_;
         auto update = [&](std::uint16_t colour, int length) {
-            Slot &s = slots[colour];
-            const std::int32_t r = length;
-            if (Adding) {
-                const std::int32_t room = s.room;
-                s.room = room - r;
-                merit += static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
-            } else {
-                const std::int32_t room = s.room + r;
-                s.room = room;
-                merit -= static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
-            }
+            merit += moveRun<Adding>(slots[colour], length);
         };
         // Where most pixels begin a run of their own (a noisy or textured map), one update per
         // pixel without the run's bookkeeping is cheaper: the generated crowd (32 % of
@@ -265,9 +292,33 @@ private:
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
     const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
-    if (&a.map_ != &b.map_ || a.map_.runsPay() || la.count <= 0 || lb.count <= 0) {
+    if (&a.map_ != &b.map_ || la.count <= 0 || lb.count <= 0) {
         a.slide(la);
         b.slide(lb);
+        return;
+    }
+    if (a.map_.runsPay()) {
+        // Windows with a common corner (the block stage's union and origin windows) share one
+        // line of each step from its first pixel on: the line that leaves when they move right
+        // or down, the one that enters when they move left or up. Its runs are read once.
+        using Line = SlidingMerit::Line;
+        const bool aShorter = la.count <= lb.count;
+        SlidingMerit &shorter = aShorter ? a : b, &longer = aShorter ? b : a;
+        const Line &ls = aShorter ? la : lb, &ll = aShorter ? lb : la;
+        if (ls.outX == ll.outX && ls.outY == ll.outY)
+            SlidingMerit::alongBoth<false>(
+                ls.kind, ls.outX, ls.outY, ls.count, ll.count, shorter, longer);
+        else {
+            shorter.along<false>(ls.kind, ls.outX, ls.outY, ls.count);
+            longer.along<false>(ll.kind, ll.outX, ll.outY, ll.count);
+        }
+        if (ls.inX == ll.inX && ls.inY == ll.inY)
+            SlidingMerit::alongBoth<true>(
+                ls.kind, ls.inX, ls.inY, ls.count, ll.count, shorter, longer);
+        else {
+            shorter.along<true>(ls.kind, ls.inX, ls.inY, ls.count);
+            longer.along<true>(ll.kind, ll.inX, ll.inY, ll.count);
+        }
         return;
     }
     // Pixel by pixel, the two windows' updates in one loop: they do not depend on each other,
