@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <memory>
 #include <tuple>
+#include <type_traits>
 
 namespace cht
 {
@@ -305,20 +306,18 @@ void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
         const bool aShorter = la.count <= lb.count;
         SlidingMerit &shorter = aShorter ? a : b, &longer = aShorter ? b : a;
         const Line &ls = aShorter ? la : lb, &ll = aShorter ? lb : la;
-        if (ls.outX == ll.outX && ls.outY == ll.outY)
-            SlidingMerit::alongBoth<false>(
-                ls.kind, ls.outX, ls.outY, ls.count, ll.count, shorter, longer);
-        else {
-            shorter.along<false>(ls.kind, ls.outX, ls.outY, ls.count);
-            longer.along<false>(ll.kind, ll.outX, ll.outY, ll.count);
-        }
-        if (ls.inX == ll.inX && ls.inY == ll.inY)
-            SlidingMerit::alongBoth<true>(
-                ls.kind, ls.inX, ls.inY, ls.count, ll.count, shorter, longer);
-        else {
-            shorter.along<true>(ls.kind, ls.inX, ls.inY, ls.count);
-            longer.along<true>(ll.kind, ll.inX, ll.inY, ll.count);
-        }
+        auto move = [&](auto adding, int sx, int sy, int lx, int ly) {
+            constexpr bool Adding = decltype(adding)::value;
+            if (sx == lx && sy == ly) {
+                SlidingMerit::alongBoth<Adding>(
+                    ls.kind, sx, sy, ls.count, ll.count, shorter, longer);
+            } else {
+                shorter.along<Adding>(ls.kind, sx, sy, ls.count);
+                longer.along<Adding>(ll.kind, lx, ly, ll.count);
+            }
+        };
+        move(std::false_type{}, ls.outX, ls.outY, ll.outX, ll.outY);
+        move(std::true_type{}, ls.inX, ls.inY, ll.inX, ll.inY);
         return;
     }
     // Pixel by pixel, the two windows' updates in one loop: they do not depend on each other,

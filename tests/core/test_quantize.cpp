@@ -232,36 +232,26 @@ TEST(IndexMapRuns, EverySegmentReadsItsPixelsInOrder)
         if (!map.runsPay())
             continue; // (a map of one line: each pixel of the other axis is a run of its own)
         ++tried;
+        // The runs, expanded, against the pixels of the segment (of `n` from (x, y) along dx, dy).
+        auto check = [&](const Runs &runs, int x, int y, int n, int dx, int dy) {
+            std::vector<int> got, want;
+            for (std::size_t r = 0; r < runs.size(); ++r) {
+                ASSERT_GT(runs[r].second, 0);
+                if (r > 0) {
+                    ASSERT_NE(runs[r].first, runs[r - 1].first);
+                }
+                got.insert(got.end(), runs[r].second, runs[r].first);
+            }
+            for (int i = 0; i < n; ++i)
+                want.push_back(map.at(x + i * dx, y + i * dy));
+            ASSERT_EQ(got, want) << (dx ? "row " : "column ") << x << "," << y << " n " << n;
+        };
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
-                for (int n = 1; x + n <= w; ++n) {
-                    std::vector<int> got, want;
-                    const Runs runs = rowRunsOf(map, x, y, n);
-                    for (std::size_t r = 0; r < runs.size(); ++r) {
-                        ASSERT_GT(runs[r].second, 0);
-                        if (r > 0) {
-                            ASSERT_NE(runs[r].first, runs[r - 1].first);
-                        }
-                        got.insert(got.end(), runs[r].second, runs[r].first);
-                    }
-                    for (int i = 0; i < n; ++i)
-                        want.push_back(map.at(x + i, y));
-                    ASSERT_EQ(got, want) << "row " << y << " from " << x << ", " << n;
-                }
-                for (int n = 1; y + n <= h; ++n) {
-                    std::vector<int> got, want;
-                    const Runs runs = columnRunsOf(map, x, y, n);
-                    for (std::size_t r = 0; r < runs.size(); ++r) {
-                        ASSERT_GT(runs[r].second, 0);
-                        if (r > 0) {
-                            ASSERT_NE(runs[r].first, runs[r - 1].first);
-                        }
-                        got.insert(got.end(), runs[r].second, runs[r].first);
-                    }
-                    for (int i = 0; i < n; ++i)
-                        want.push_back(map.at(x, y + i));
-                    ASSERT_EQ(got, want) << "column " << x << " from " << y << ", " << n;
-                }
+                for (int n = 1; x + n <= w; ++n)
+                    check(rowRunsOf(map, x, y, n), x, y, n, 1, 0);
+                for (int n = 1; y + n <= h; ++n)
+                    check(columnRunsOf(map, x, y, n), x, y, n, 0, 1);
             }
     }
     EXPECT_GT(tried, 40);
