@@ -31,12 +31,26 @@ ModelHistograms computeModelHistograms(
     result.background.assign(binCount, 0);
     const Box inner = intersect(target, bounds);
     accumulateHistogram(map, inner, result.target);
-    // B = (outer rectangle minus T) within D: the histogram of the clipped outer rectangle
-    // minus that of T.
+    // B = (outer rectangle minus T) within D, accumulated from the ring's own pixels: the rows
+    // of the outer rectangle above and below T, and on T's rows the parts left and right of it
+    // (the same counts as the outer rectangle's histogram minus T's, with fewer pixels read).
     const Box outer = intersect(expand(target, border), bounds);
-    accumulateHistogram(map, outer, result.background);
-    for (std::uint32_t i = 0; i < binCount; ++i)
-        result.background[i] -= result.target[i];
+    if (inner.empty()) {
+        accumulateHistogram(map, outer, result.background);
+        return result;
+    }
+    accumulateHistogram(
+        map, Box{outer.x, outer.y, outer.width, inner.y - outer.y}, result.background);
+    accumulateHistogram(
+        map, Box{outer.x, inner.y, inner.x - outer.x, inner.height}, result.background);
+    accumulateHistogram(map,
+        Box{inner.x + inner.width, inner.y, outer.x + outer.width - (inner.x + inner.width),
+            inner.height},
+        result.background);
+    accumulateHistogram(map,
+        Box{outer.x, inner.y + inner.height, outer.width,
+            outer.y + outer.height - (inner.y + inner.height)},
+        result.background);
     return result;
 }
 

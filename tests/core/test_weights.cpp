@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "colorhisttrack/histogram.h"
 #include "colorhisttrack/search.h"
@@ -54,6 +56,49 @@ TEST(Histogram, TargetAndBackgroundRing)
     for (auto v : h.background)
         total += v;
     EXPECT_EQ(total, 10u); // 12 pixels of the clipped outer box minus 2 of T
+}
+
+TEST(Histogram, RingEqualsTheOuterBoxLessTheTargetOnRandomBoxes)
+{
+    // Boxes inside, across the image's edges and outside it, rings of 0 to 6, maps whose runs
+    // pay and maps whose runs do not: the ring's histogram is, pixel by pixel, that of the
+    // clipped outer box minus that of the clipped target.
+    std::mt19937 rng(18);
+    for (int iter = 0; iter < 300; ++iter) {
+        const int w = 5 + static_cast<int>(rng() % 30), h = 5 + static_cast<int>(rng() % 30);
+        const int block = iter % 2 == 0 ? 1 : 3;
+        std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                grey[static_cast<std::size_t>(y) * w + x] = x % block == 0 && y % block == 0
+                    ? static_cast<std::uint8_t>(rng() % 6)
+                    : grey[static_cast<std::size_t>(y - y % block) * w + (x - x % block)];
+        const ImageView view = ImageView::packed(PixelFormat::GRAY8, grey.data(), w, w, h);
+        ColorQuantizer q(PixelFormat::GRAY8, 8, ColorSpace::RGB);
+        IndexMap map;
+        q.quantize(view, view.bounds(), &map);
+        const Box box{static_cast<int>(rng() % (w + 10)) - 5,
+            static_cast<int>(rng() % (h + 10)) - 5, 1 + static_cast<int>(rng() % 12),
+            1 + static_cast<int>(rng() % 12)};
+        const int b = static_cast<int>(rng() % 7);
+        const ModelHistograms got = computeModelHistograms(map, box, b, view.bounds(), 256);
+        Histogram target(256, 0), ring(256, 0);
+        const Box outer = expand(box, b);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::uint8_t v = grey[static_cast<std::size_t>(y) * w + x];
+                const bool inT
+                    = x >= box.x && x < box.x + box.width && y >= box.y && y < box.y + box.height;
+                const bool inO = x >= outer.x && x < outer.x + outer.width && y >= outer.y
+                    && y < outer.y + outer.height;
+                if (inT)
+                    ++target[v];
+                else if (inO)
+                    ++ring[v];
+            }
+        ASSERT_EQ(got.target, target) << iter;
+        ASSERT_EQ(got.background, ring) << iter;
+    }
 }
 
 TEST(Gauss, MaximumIsOne)
