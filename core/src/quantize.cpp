@@ -305,7 +305,8 @@ void IndexMap::buildRuns()
                 fresh += row[x] != row[x - w];
         runs += fresh;
     }
-    runsPay_ = runs <= n;
+    // Positions and run numbers are two bytes: a side over 65,535 pixels moves pixel by pixel.
+    runsPay_ = runs <= n && w <= 65535 && h <= 65535;
     if (!runsPay_)
         return;
     rowRunOf_.resize(n);
@@ -318,42 +319,43 @@ void IndexMap::buildRuns()
     rowStarts_.resize(static_cast<std::size_t>(h) * (w + 1));
     for (int y = 0; y < h; ++y) {
         const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
-        std::uint32_t *of = rowRunOf_.data() + static_cast<std::size_t>(y) * w;
-        const std::uint32_t base = static_cast<std::uint32_t>(y) * (w + 1);
-        std::int32_t *starts = rowStarts_.data() + base;
+        std::uint16_t *of = rowRunOf_.data() + static_cast<std::size_t>(y) * w;
+        std::uint16_t *starts = rowStarts_.data() + static_cast<std::size_t>(y) * (w + 1);
         starts[0] = 0;
-        of[0] = base;
-        std::uint32_t run = 0;
+        of[0] = 0;
+        unsigned run = 0;
         for (int x = 1; x < w; ++x) {
-            const std::uint32_t fresh = row[x] != row[x - 1];
+            const unsigned fresh = row[x] != row[x - 1];
             run += fresh;
-            starts[run + 1 - fresh] = x; // inside a run: the entry the next one overwrites
-            of[x] = base + run;
+            // Inside a run: the entry the next run overwrites.
+            starts[run + 1 - fresh] = static_cast<std::uint16_t>(x);
+            of[x] = static_cast<std::uint16_t>(run);
         }
-        starts[run + 1] = w;
+        starts[run + 1] = static_cast<std::uint16_t>(w);
     }
     columnStarts_.resize(static_cast<std::size_t>(w) * (h + 1));
     // Down the columns, read row by row (a column at a time would touch a cache line per pixel).
-    std::vector<std::uint32_t> &run = columnScratch_;
-    run.resize(static_cast<std::size_t>(w));
+    std::vector<std::uint16_t> &run = columnScratch_;
+    run.assign(static_cast<std::size_t>(w), 0);
     for (int x = 0; x < w; ++x) {
-        run[x] = static_cast<std::uint32_t>(x) * (h + 1);
-        columnStarts_[run[x]] = 0;
-        columnRunOf_[x] = run[x];
+        columnStarts_[static_cast<std::size_t>(x) * (h + 1)] = 0;
+        columnRunOf_[x] = 0;
     }
     for (int y = 1; y < h; ++y) {
         const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
-        std::uint32_t *of = columnRunOf_.data() + static_cast<std::size_t>(y) * w;
+        std::uint16_t *of = columnRunOf_.data() + static_cast<std::size_t>(y) * w;
         for (int x = 0; x < w; ++x) {
-            const std::uint32_t fresh = row[x] != row[x - w];
-            const std::uint32_t r = run[x] + fresh;
-            columnStarts_[r + 1 - fresh] = y;
-            run[x] = r;
-            of[x] = r;
+            const unsigned fresh = row[x] != row[x - w];
+            const unsigned r = run[x] + fresh;
+            columnStarts_[static_cast<std::size_t>(x) * (h + 1) + r + 1 - fresh]
+                = static_cast<std::uint16_t>(y);
+            run[x] = static_cast<std::uint16_t>(r);
+            of[x] = static_cast<std::uint16_t>(r);
         }
     }
     for (int x = 0; x < w; ++x)
-        columnStarts_[run[x] + 1] = h;
+        columnStarts_[static_cast<std::size_t>(x) * (h + 1) + run[x] + 1]
+            = static_cast<std::uint16_t>(h);
 }
 
 void ColorQuantizer::quantize(const ImageView &image, const Box &region, IndexMap *out) const

@@ -206,6 +206,15 @@ TEST(IndexMapRuns, PayOnlyWhereAtMostOnePixelInTwoBeginsARun)
     g.quantize(
         ImageView::packed(PixelFormat::GRAY8, noise.data(), 64, 64, 64), Box{0, 0, 64, 64}, &map);
     EXPECT_FALSE(map.runsPay());
+    // One colour over a side longer than the lists' two-byte positions: pixel by pixel.
+    const std::vector<std::uint8_t> flat(70000 * 2, 7);
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, flat.data(), 70000, 70000, 2),
+        Box{0, 0, 70000, 2}, &map);
+    EXPECT_FALSE(map.runsPay());
+    g.quantize(ImageView::packed(PixelFormat::GRAY8, flat.data(), 65535, 65535, 2),
+        Box{0, 0, 65535, 2}, &map);
+    EXPECT_TRUE(map.runsPay());
+    EXPECT_EQ(rowRunsOf(map, 0, 1, 65535), (Runs{{7, 65535}}));
 }
 
 TEST(IndexMapRuns, EverySegmentReadsItsPixelsInOrder)
