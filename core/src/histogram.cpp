@@ -7,19 +7,10 @@ namespace cht
 
 void accumulateHistogram(const IndexMap &map, const Box &rect, Histogram &histogram)
 {
-    // Run by run where runs pay (IndexMap::runsPay): a run of one colour is one addition, and
-    // neighbouring additions touch different bins, so they do not wait on each other.
-    if (rect.width <= 0)
-        return;
-    std::uint32_t *bins = histogram.data();
     for (int y = rect.y; y < rect.y + rect.height; ++y) {
-        if (map.runsPay()) {
-            map.rowRuns(rect.x, y, rect.width, [&](std::uint16_t i, int n) { bins[i] += n; });
-        } else {
-            const std::uint16_t *p = map.ptr(rect.x, y);
-            for (int i = 0; i < rect.width; ++i)
-                ++bins[p[i]];
-        }
+        const std::uint16_t *p = map.ptr(rect.x, y);
+        for (int i = 0; i < rect.width; ++i)
+            ++histogram[p[i]];
     }
 }
 

@@ -285,86 +285,7 @@ std::uint16_t ColorQuantizer::indexOf(std::uint8_t c1, std::uint8_t c2, std::uin
     return DirectIndex{8 - colorBits_, colorBits_}(c1, c2, c3);
 }
 
-void IndexMap::buildRuns()
-{
-    const int w = region_.width, h = std::max(region_.height, 0);
-    const std::size_t n = data_.size();
-    runsPay_ = false;
-    if (n == 0)
-        return;
-    // First the count of runs over the rows and the columns (a vectorised pass), then the lists
-    // only where they pay: at most one run in two of the 2n pixels of the rows and columns.
-    std::size_t runs = static_cast<std::size_t>(h) + static_cast<std::size_t>(w);
-    for (int y = 0; y < h; ++y) {
-        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
-        unsigned fresh = 0;
-        for (int x = 1; x < w; ++x)
-            fresh += row[x] != row[x - 1];
-        if (y > 0)
-            for (int x = 0; x < w; ++x)
-                fresh += row[x] != row[x - w];
-        runs += fresh;
-    }
-    // Positions and run numbers are two bytes: a side over 65,535 pixels moves pixel by pixel.
-    runsPay_ = runs <= n && w <= 65535 && h <= 65535;
-    if (!runsPay_)
-        return;
-    rowRunOf_.resize(n);
-    columnRunOf_.resize(n);
-    // Each row's list at y (w + 1), each column's at x (h + 1): room for a run at every pixel
-    // and the closing entry. A run begins where the colour differs from the pixel before it
-    // along the line. Branch-free (a new run is a coin toss at k = 4): every pixel writes its
-    // position into the entry after its run's, which the next run or the closing entry
-    // overwrites.
-    rowStarts_.resize(static_cast<std::size_t>(h) * (w + 1));
-    for (int y = 0; y < h; ++y) {
-        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
-        std::uint16_t *of = rowRunOf_.data() + static_cast<std::size_t>(y) * w;
-        std::uint16_t *starts = rowStarts_.data() + static_cast<std::size_t>(y) * (w + 1);
-        starts[0] = 0;
-        of[0] = 0;
-        unsigned run = 0;
-        for (int x = 1; x < w; ++x) {
-            const unsigned fresh = row[x] != row[x - 1];
-            run += fresh;
-            // Inside a run: the entry the next run overwrites.
-            starts[run + 1 - fresh] = static_cast<std::uint16_t>(x);
-            of[x] = static_cast<std::uint16_t>(run);
-        }
-        starts[run + 1] = static_cast<std::uint16_t>(w);
-    }
-    columnStarts_.resize(static_cast<std::size_t>(w) * (h + 1));
-    // Down the columns, read row by row (a column at a time would touch a cache line per pixel).
-    std::vector<std::uint16_t> &run = columnScratch_;
-    run.assign(static_cast<std::size_t>(w), 0);
-    for (int x = 0; x < w; ++x) {
-        columnStarts_[static_cast<std::size_t>(x) * (h + 1)] = 0;
-        columnRunOf_[x] = 0;
-    }
-    for (int y = 1; y < h; ++y) {
-        const std::uint16_t *row = data_.data() + static_cast<std::size_t>(y) * w;
-        std::uint16_t *of = columnRunOf_.data() + static_cast<std::size_t>(y) * w;
-        for (int x = 0; x < w; ++x) {
-            const unsigned fresh = row[x] != row[x - w];
-            const unsigned r = run[x] + fresh;
-            columnStarts_[static_cast<std::size_t>(x) * (h + 1) + r + 1 - fresh]
-                = static_cast<std::uint16_t>(y);
-            run[x] = static_cast<std::uint16_t>(r);
-            of[x] = static_cast<std::uint16_t>(r);
-        }
-    }
-    for (int x = 0; x < w; ++x)
-        columnStarts_[static_cast<std::size_t>(x) * (h + 1) + run[x] + 1]
-            = static_cast<std::uint16_t>(h);
-}
-
 void ColorQuantizer::quantize(const ImageView &image, const Box &region, IndexMap *out) const
-{
-    fill(image, region, out);
-    out->buildRuns();
-}
-
-void ColorQuantizer::fill(const ImageView &image, const Box &region, IndexMap *out) const
 {
     const Box clipped = intersect(region, image.bounds());
     out->region_ = clipped;
@@ -441,7 +362,6 @@ void ColorQuantizer::quantizeSubsampled(
             *dst++ = indexOf(c1, c2, c3);
         }
     }
-    out->buildRuns();
 }
 
 void FrameIndexMap::make(const ImageView &image, const ColorQuantizer &quantizer)

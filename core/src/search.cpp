@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <memory>
 #include <tuple>
-#include <type_traits>
 
 namespace cht
 {
@@ -49,14 +48,7 @@ namespace
 // before, removing lowers it exactly when H_X(i) <= H_T(i) before. Each colour keeps
 // room = H_T(i) - H_X(i) next to its weight in one 8-byte slot, so the hot loop touches one
 // 32 KiB array for k = 4 (it fits the L1 cache) instead of three.
-//
-// Pixels move in and out by runs of one colour (IndexMap's runs along the line): a run of
-// r pixels of colour i is one update of i's slot, with the merit changed by what the r single
-// pixels would have changed it by (below). Neighbouring pixels often share a colour (vtest.avi
-// at k = 4: 65 % along the rows, 55 % down the columns), so a line of 40 pixels is about 14
-// updates, and consecutive updates touch different slots: one pixel at a time, a run was a
-// chain of loads and stores on one slot, each waiting for the one before. The runs are listed
-// per line in the map, so the loop over them does not wait on a load for where the next begins.
+
 class SlidingMerit
 {
 public:
@@ -81,13 +73,12 @@ public:
     // resetting every colour's slot: at k = 6 there are 2^18 of them.
     void place(int x, int y, int width, int height)
     {
-        if (placed_ && width_ > 0)
+        if (placed_)
             for (int r = 0; r < height_; ++r)
-                along<false>(Line::Row, x_, y_ + r, width_);
+                along<false>(map_.ptr(x_, y_ + r), 1, width_);
         placed_ = true;
-        if (width > 0)
-            for (int r = 0; r < height; ++r)
-                along<true>(Line::Row, x, y + r, width);
+        for (int r = 0; r < height; ++r)
+            along<true>(map_.ptr(x, y + r), 1, width);
         x_ = x;
         y_ = y;
         width_ = width;
@@ -141,21 +132,14 @@ public:
     // One step of the window: the line `out` leaves and the line `in` enters.
     void slide(const Line &l)
     {
-        if (l.count <= 0)
-            return;
-        if (!map_.runsPay()) {
-            // The merit and the slots in locals (as members: a load and a store per update).
-            Slot *slots = slots_.data();
-            std::int64_t merit = merit_;
-            pixelsOf(l, [&](std::uint16_t o, std::uint16_t n) {
-                merit -= removed(slots[o]);
-                merit += added(slots[n]);
-            });
-            merit_ = merit;
-            return;
-        }
-        along<false>(l.kind, l.outX, l.outY, l.count);
-        along<true>(l.kind, l.inX, l.inY, l.count);
+        // The merit and the slots in locals (as members: a load and a store per update).
+        Slot *slots = slots_.data();
+        std::int64_t merit = merit_;
+        pixelsOf(l, [&](std::uint16_t o, std::uint16_t n) {
+            merit -= removed(slots[o]);
+            merit += added(slots[n]);
+        });
+        merit_ = merit;
     }
     // The pairs of pixels (leaving, entering) of a step's lines, in order.
     template <class F> void pixelsOf(const Line &l, F f) const
@@ -192,74 +176,16 @@ private:
         return static_cast<std::int64_t>(s.weight) & -static_cast<std::int64_t>(room > 0);
     }
 
-    // A run of r pixels of one colour added to (Adding) or removed from the window: its slot's
-    // room and the change of the merit (see along). r = 0 changes nothing.
-    template <bool Adding> static std::int64_t moveRun(Slot &s, std::int32_t r)
-    {
-        if (Adding) {
-            const std::int32_t room = s.room;
-            s.room = room - r;
-            return static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
-        }
-        const std::int32_t room = s.room + r;
-        s.room = room;
-        return -static_cast<std::int64_t>(s.weight) * std::clamp<std::int32_t>(room, 0, r);
-    }
-
-    // The same line's runs moved in or out of two windows on one map, the first `shortCount`
-    // pixels for both, the rest (to `longCount`) for `longer` alone: one pass over the runs
-    // instead of two. Each run's share of the shorter line is clamp(shortCount - offset, 0, r).
-    template <bool Adding>
-    static void alongBoth(Line::Kind kind, int x, int y, int shortCount, int longCount,
-        SlidingMerit &shorter, SlidingMerit &longer)
-    {
-        Slot *ss = shorter.slots_.data(), *ls = longer.slots_.data();
-        std::int64_t ms = shorter.merit_, ml = longer.merit_;
-        int offset = 0;
-        auto update = [&](std::uint16_t colour, int length) {
-            ms += moveRun<Adding>(ss[colour], std::clamp(shortCount - offset, 0, length));
-            ml += moveRun<Adding>(ls[colour], length);
-            offset += length;
-        };
-        if (kind == Line::Row)
-            longer.map_.rowRuns(x, y, longCount, update);
-        else
-            longer.map_.columnRuns(x, y, longCount, update);
-        shorter.merit_ = ms;
-        longer.merit_ = ml;
-    }
-
-    // Adds (Adding) or removes the `count` pixels of the row or column from (x, y), run by run.
-    // Of r pixels of colour i added one at a time with room R before, those that raise the
-    // merit find room R, R - 1, ..., R - r + 1 > 0: clamp(R, 0, r) of them. Removed one at a
-    // time, those that lower it leave room R + 1, ..., R + r > 0: clamp(R + r, 0, r).
-    // Branch-free: whether room is left is data-dependent.
-    template <bool Adding> void along(Line::Kind kind, int x, int y, int count)
+    // Adds (Adding) or removes the `count` pixels from p on, `step` apart.
+    template <bool Adding> void along(const std::uint16_t *p, std::ptrdiff_t step, int count)
     {
         Slot *slots = slots_.data();
         std::int64_t merit = merit_;
-        auto update = [&](std::uint16_t colour, int length) {
-            merit += moveRun<Adding>(slots[colour], length);
-        };
-        // Where most pixels begin a run of their own (a noisy or textured map), one update per
-        // pixel without the run's bookkeeping is cheaper: the generated crowd (32 % of
-        // neighbours alike) took 124 ms a frame pixel by pixel, 157 by runs, and choosing line
-        // by line mispredicted too often (148). So the map decides once. The same merit either
-        // way.
-        const bool row = kind == Line::Row;
-        if (!map_.runsPay()) {
-            const std::uint16_t *p = map_.ptr(x, y);
-            const std::ptrdiff_t step = row ? 1 : map_.stride();
-            for (int i = 0; i < count; ++i, p += step) {
-                if (Adding)
-                    merit += added(slots[*p]);
-                else
-                    merit -= removed(slots[*p]);
-            }
-        } else if (row) {
-            map_.rowRuns(x, y, count, update);
-        } else {
-            map_.columnRuns(x, y, count, update);
+        for (int i = 0; i < count; ++i, p += step) {
+            if (Adding)
+                merit += added(slots[*p]);
+            else
+                merit -= removed(slots[*p]);
         }
         merit_ = merit;
     }
@@ -293,31 +219,9 @@ private:
 void stepBoth(SlidingMerit &a, SlidingMerit &b, bool alongX, int dir)
 {
     const SlidingMerit::Line la = a.advance(alongX, dir), lb = b.advance(alongX, dir);
-    if (&a.map_ != &b.map_ || la.count <= 0 || lb.count <= 0) {
+    if (&a.map_ != &b.map_) {
         a.slide(la);
         b.slide(lb);
-        return;
-    }
-    if (a.map_.runsPay()) {
-        // Windows with a common corner (the block stage's union and origin windows) share one
-        // line of each step from its first pixel on: the line that leaves when they move right
-        // or down, the one that enters when they move left or up. Its runs are read once.
-        using Line = SlidingMerit::Line;
-        const bool aShorter = la.count <= lb.count;
-        SlidingMerit &shorter = aShorter ? a : b, &longer = aShorter ? b : a;
-        const Line &ls = aShorter ? la : lb, &ll = aShorter ? lb : la;
-        auto move = [&](auto adding, int sx, int sy, int lx, int ly) {
-            constexpr bool Adding = decltype(adding)::value;
-            if (sx == lx && sy == ly) {
-                SlidingMerit::alongBoth<Adding>(
-                    ls.kind, sx, sy, ls.count, ll.count, shorter, longer);
-            } else {
-                shorter.along<Adding>(ls.kind, sx, sy, ls.count);
-                longer.along<Adding>(ll.kind, lx, ly, ll.count);
-            }
-        };
-        move(std::false_type{}, ls.outX, ls.outY, ll.outX, ll.outY);
-        move(std::true_type{}, ls.inX, ls.inY, ll.inX, ll.inY);
         return;
     }
     // Pixel by pixel, the two windows' updates in one loop: they do not depend on each other,

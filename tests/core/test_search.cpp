@@ -25,8 +25,8 @@ struct Image {
 };
 
 // Random image with `levels` distinct values per channel, so that colours repeat and ties occur.
-// Random levels per pixel, or (block > 1) per block x block cell: runs of one colour, so that
-// the map's runs pay and the windows move by runs (IndexMap::runsPay).
+// Random levels per pixel, or (block > 1) per block x block cell (runs of one colour, as in
+// real video, where a line's pixels often repeat one another).
 Image randomImage(std::mt19937 &rng, int width, int height, int channels, int levels, int block = 1)
 {
     Image img{width, height, channels, {}};
@@ -111,9 +111,7 @@ struct Case {
     int k;
 };
 
-// Counts in *byRuns whether the search's map moved its windows by runs.
-void checkCase(const Case &c, const Histogram &target, const std::vector<std::int64_t> &weights,
-    int *byRuns = nullptr)
+void checkCase(const Case &c, const Histogram &target, const std::vector<std::int64_t> &weights)
 {
     const ImageView view = c.image.view();
     ColorQuantizer q(view.format, c.k, ColorSpace::RGB);
@@ -146,8 +144,6 @@ void checkCase(const Case &c, const Histogram &target, const std::vector<std::in
         ASSERT_EQ(split.values, merits.values) << threads << " threads";
         ASSERT_EQ(split.columns(), merits.columns());
     }
-    if (byRuns)
-        *byRuns += map.runsPay();
 }
 
 } // namespace
@@ -155,7 +151,6 @@ void checkCase(const Case &c, const Histogram &target, const std::vector<std::in
 TEST(ExhaustiveSearch, MatchesBruteForceWithLearnedWeights)
 {
     std::mt19937 rng(20261214);
-    int byRuns = 0;
     for (int iter = 0; iter < 180; ++iter) {
         const int channels = iter % 4 == 3 ? 1 : 3;
         const int width = 8 + static_cast<int>(rng() % 40);
@@ -187,11 +182,8 @@ TEST(ExhaustiveSearch, MatchesBruteForceWithLearnedWeights)
         ModelHistograms h
             = computeModelHistograms(all, modelBox, b, c.image.view().bounds(), q.binCount());
         const auto w = toFixedWeights(computeWeights(h.target, h.background, k, channels, {}));
-        checkCase(c, h.target, w, &byRuns);
+        checkCase(c, h.target, w);
     }
-    // Both ways of moving the windows were checked against the plain merits.
-    EXPECT_GT(byRuns, 60);
-    EXPECT_LT(byRuns, 170);
 }
 
 TEST(ExhaustiveSearch, MatchesBruteForceWithManyTies)
@@ -350,7 +342,6 @@ void checkPruned(const IndexMap &map, const Box &box, int m, const Box &bounds,
 TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
 {
     std::mt19937 rng(20261220);
-    int byRuns = 0;
     for (int iter = 0; iter < 150; ++iter) {
         const int width = 10 + static_cast<int>(rng() % 50);
         const int height = 10 + static_cast<int>(rng() % 50);
@@ -396,9 +387,8 @@ TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
         f.colorFloor = iter % 4 == 1 ? 0.0 : 0.5;
         f.block = 2 + static_cast<int>(rng() % 9);
         checkPruned(all, box, m, img.view().bounds(), h.target, w, f);
-        if (all.runsPay()) {
-            // Windows moved by runs on both sides above: the full map against the plain merits.
-            ++byRuns;
+        if (block > 1) {
+            // The full map the pruned search is compared with, against the plain merits.
             const MeritMap full = exhaustiveMeritMap(all, box, m, img.view().bounds(), h.target, w);
             for (int dy = r.dyMin; dy <= r.dyMax; ++dy)
                 for (int dx = r.dxMin; dx <= r.dxMax; ++dx)
@@ -408,7 +398,6 @@ TEST(BranchAndBound, EqualsTheFullSearchOnRandomCases)
                                 img, Box{box.x + dx, box.y + dy, box.width, box.height}, k)));
         }
     }
-    EXPECT_GT(byRuns, 40);
 }
 
 TEST(BranchAndBound, ManyTiesAndFlatMaps)

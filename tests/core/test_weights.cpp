@@ -60,9 +60,9 @@ TEST(Histogram, TargetAndBackgroundRing)
 
 TEST(Histogram, RingEqualsTheOuterBoxLessTheTargetOnRandomBoxes)
 {
-    // Boxes inside, across the image's edges and outside it, rings of 0 to 6, maps whose runs
-    // pay and maps whose runs do not: the ring's histogram is, pixel by pixel, that of the
-    // clipped outer box minus that of the clipped target.
+    // Boxes inside, across the image's edges and outside it, rings of 0 to 6, noise and block
+    // images: the ring's histogram is, pixel by pixel, that of the clipped outer box minus
+    // that of the clipped target.
     std::mt19937 rng(18);
     for (int iter = 0; iter < 300; ++iter) {
         const int w = 5 + static_cast<int>(rng() % 30), h = 5 + static_cast<int>(rng() % 30);

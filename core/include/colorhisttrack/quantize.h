@@ -2,7 +2,6 @@
 // Colour reduction f (paper eq. 3) and the colour index p (eq. 5), for every supported format.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -59,63 +58,10 @@ public:
     }
     int stride() const { return region_.width; }
 
-    // Whether moving pixels by runs pays on this map: at most one run per two pixels, over its
-    // rows and columns together (with more, one update per pixel is cheaper), and no side over
-    // 65,535 pixels. Only then are the runs listed, and rowRuns and columnRuns may be called.
-    bool runsPay() const { return runsPay_; }
-
-    // The runs of one colour along the row segment [x, x + count) at y (rowRuns) or the column
-    // segment [y, y + count) at x (columnRuns), in order: f(index, length) for each, the
-    // lengths adding up to count. Only where runsPay(); the segment must lie inside region()
-    // and count be > 0. The search's sliding windows move a whole run in or out of a window
-    // with one update.
-    template <class F> void rowRuns(int x, int y, int count, F f) const
-    {
-        const std::size_t at = offset(x, y);
-        const std::size_t line = static_cast<std::size_t>(y - region_.y);
-        runsOf(data_.data() + line * region_.width, 1, x - region_.x, count, rowRunOf_[at],
-            rowStarts_.data() + line * (region_.width + 1), f);
-    }
-    template <class F> void columnRuns(int x, int y, int count, F f) const
-    {
-        const std::size_t at = offset(x, y);
-        const std::size_t line = static_cast<std::size_t>(x - region_.x);
-        runsOf(data_.data() + line, static_cast<std::size_t>(region_.width), y - region_.y, count,
-            columnRunOf_[at], columnStarts_.data() + line * (region_.height + 1), f);
-    }
-
 private:
     friend class ColorQuantizer;
-    std::size_t offset(int x, int y) const
-    {
-        return static_cast<std::size_t>(y - region_.y) * region_.width + (x - region_.x);
-    }
-    // A line's runs: starts[run] is where each begins along the line, the list closed by the
-    // line's length; `run` is the run of the segment's first pixel; `line` is the line's first
-    // pixel, `step` apart; [from, from + count) the segment along it.
-    template <class F>
-    static void runsOf(const std::uint16_t *line, std::size_t step, int from, int count,
-        unsigned run, const std::uint16_t *starts, F f)
-    {
-        const int end = from + count;
-        int pos = from;
-        while (pos < end) {
-            const int next = std::min(static_cast<int>(starts[run + 1]), end);
-            f(line[static_cast<std::size_t>(pos) * step], next - pos);
-            pos = next;
-            ++run;
-        }
-    }
-    void buildRuns();
     Box region_;
     std::vector<std::uint16_t> data_;
-    // Per pixel the run it lies in within its row's list and within its column's; the lists of
-    // the runs' starts, row y's at y (width + 1), column x's at x (height + 1). Two bytes each,
-    // so the lists add 8 bytes a pixel to the map's 2.
-    std::vector<std::uint16_t> rowRunOf_, columnRunOf_;
-    std::vector<std::uint16_t> rowStarts_, columnStarts_;
-    std::vector<std::uint16_t> columnScratch_; // buildRuns' columns' current runs
-    bool runsPay_ = false;
 };
 
 // Maps pixels of one format to colour indices in one colour space with k bits per channel.
@@ -152,8 +98,6 @@ public:
         const ImageView &image, const Box &region, int step, IndexMap *out) const;
 
 private:
-    void fill(const ImageView &image, const Box &region, IndexMap *out) const;
-
     PixelFormat format_;
     ColorSpace space_;
     int colorBits_;
